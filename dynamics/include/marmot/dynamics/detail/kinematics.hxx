@@ -1,0 +1,108 @@
+#pragma once
+#include "marmot/dynamics/detail/checks.hpp"
+#include "marmot/dynamics/detail/joint.hxx"
+#include "marmot/dynamics/kinematics.hpp"
+
+namespace marmot {
+
+template <class S>
+void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q) {
+  detail::checkQ("forwardKinematics", model, q);
+  for (JointIndex i = 1; i < model.njoints(); ++i) {
+    const Joint& j = model.joints[i];
+    data.liMi[i] = detail::jointPlacement<S>(j, q);
+    data.oMi[i] = j.parent > 0 ? data.oMi[j.parent] * data.liMi[i] : data.liMi[i];
+  }
+}
+
+template <class S>
+void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v) {
+  detail::checkQ("forwardKinematics", model, q);
+  detail::checkV("forwardKinematics", "v", model, v);
+  for (JointIndex i = 1; i < model.njoints(); ++i) {
+    const Joint& j = model.joints[i];
+    data.liMi[i] = detail::jointPlacement<S>(j, q);
+    const Motion<S> vJ = detail::jointTwist<S>(j, v);
+    if (j.parent > 0) {
+      data.oMi[i] = data.oMi[j.parent] * data.liMi[i];
+      data.v[i] = data.liMi[i].actInv(data.v[j.parent]) + vJ;
+    } else {
+      data.oMi[i] = data.liMi[i];
+      data.v[i] = vJ;
+    }
+    data.c[i] = data.v[i].cross(vJ);
+  }
+}
+
+template <class S>
+void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v,
+                       ConstVecRef<S> a) {
+  detail::checkV("forwardKinematics", "a", model, a);
+  forwardKinematics<S>(model, data, q, v);
+  for (JointIndex i = 1; i < model.njoints(); ++i) {
+    const Joint& j = model.joints[i];
+    const Motion<S> aJ = detail::jointTwist<S>(j, a) + data.c[i];
+    data.a[i] = j.parent > 0 ? data.liMi[i].actInv(data.a[j.parent]) + aJ : aJ;
+  }
+}
+
+template <class S>
+void updateFramePlacements(const Model& model, Data<S>& data) {
+  for (FrameIndex f = 0; f < model.nframes(); ++f) data.oMf[f] = framePlacement<S>(model, data, f);
+}
+
+template <class S>
+SE3<S> framePlacement(const Model& model, const Data<S>& data, FrameIndex frame) {
+  detail::checkFrame("framePlacement", model, frame);
+  const Frame& fr = model.frames[frame];
+  return data.oMi[fr.parent_joint] * fr.placement.template cast<S>();
+}
+
+namespace detail {
+/// Express a twist given in the frame (LOCAL) in the requested reference.
+template <class S>
+Motion<S> expressFrameMotion(const SE3<S>& oMf, const Motion<S>& local, ReferenceFrame rf) {
+  switch (rf) {
+    case ReferenceFrame::Local:
+      return local;
+    case ReferenceFrame::World:
+      return oMf.act(local);
+    case ReferenceFrame::LocalWorldAligned:
+      return Motion<S>(oMf.R * local.v, oMf.R * local.w);
+  }
+  return local;
+}
+}  // namespace detail
+
+template <class S>
+Motion<S> frameVelocity(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf) {
+  detail::checkFrame("frameVelocity", model, frame);
+  const Frame& fr = model.frames[frame];
+  const SE3<S> iMf = fr.placement.template cast<S>();
+  return detail::expressFrameMotion(data.oMi[fr.parent_joint] * iMf, iMf.actInv(data.v[fr.parent_joint]), rf);
+}
+
+template <class S>
+Motion<S> frameAcceleration(const Model& model, const Data<S>& data, FrameIndex frame,
+                            ReferenceFrame rf) {
+  detail::checkFrame("frameAcceleration", model, frame);
+  const Frame& fr = model.frames[frame];
+  const SE3<S> iMf = fr.placement.template cast<S>();
+  return detail::expressFrameMotion(data.oMi[fr.parent_joint] * iMf, iMf.actInv(data.a[fr.parent_joint]), rf);
+}
+
+template <class S>
+Motion<S> frameClassicalAcceleration(const Model& model, const Data<S>& data, FrameIndex frame,
+                                     ReferenceFrame rf) {
+  detail::checkFrame("frameClassicalAcceleration", model, frame);
+  const Frame& fr = model.frames[frame];
+  const SE3<S> iMf = fr.placement.template cast<S>();
+  const Motion<S> vf = iMf.actInv(data.v[fr.parent_joint]);
+  Motion<S> af = iMf.actInv(data.a[fr.parent_joint]);
+  af.v += vf.w.cross(vf.v);
+  if (rf == ReferenceFrame::Local) return af;
+  const Mat3<S> R = data.oMi[fr.parent_joint].R * iMf.R;
+  return Motion<S>(R * af.v, R * af.w);
+}
+
+}  // namespace marmot
