@@ -1,1 +1,20 @@
+# Test layout: one folder per area, each adding its own executables with marmot_add_test().
+include(GoogleTest)
 
+# Where the shared public URDFs live when this checkout sits beside ../shared; tests that need them
+# skip with a message when the folder is absent (a user's clone).
+get_filename_component(MARMOT_SHARED_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/../shared/robots" ABSOLUTE)
+
+function(marmot_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE marmot_test_support ${ARG_LIBS} GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(support)
+foreach(area dynamics oracle apps consumer)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()

@@ -17,6 +17,14 @@ VecX<S> integrate(const Model& model, ConstVecRef<S> q, ConstVecRef<S> v);
 template <class S>
 VecX<S> difference(const Model& model, ConstVecRef<S> q0, ConstVecRef<S> q1);
 
+/// The same for double, without naming the scalar.
+inline VecX<double> integrate(const Model& model, ConstVecRef<double> q, ConstVecRef<double> v) {
+  return integrate<double>(model, q, v);
+}
+inline VecX<double> difference(const Model& model, ConstVecRef<double> q0, ConstVecRef<double> q1) {
+  return difference<double>(model, q0, q1);
+}
+
 /// The neutral configuration: zeros, identity quaternions; 1-DoF joints whose limits exclude zero
 /// sit at the middle of their range.
 VecX<double> neutralConfiguration(const Model& model);

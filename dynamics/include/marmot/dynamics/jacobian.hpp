@@ -14,7 +14,7 @@ void computeJointJacobians(const Model& model, Data<S>& data, ConstVecRef<S> q);
 /// frameVelocity(frame, rf) = J v. Columns of joints that do not carry the frame are zero.
 template <class S>
 void frameJacobian(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf,
-                   Eigen::Ref<Mat6X<S>> J);
+                   Mat6XRef<S> J);
 
 /// Acceleration drift dJ/dt · v of a frame: the value of d/dt (J(q, rf) v) when the joint
 /// acceleration is zero, so that d/dt (J v) = J a + frameJdotV. It equals frameAcceleration for
@@ -26,7 +26,7 @@ Motion<S> frameJdotV(const Model& model, const Data<S>& data, FrameIndex frame, 
 #define MARMOT_DECLARE_JACOBIAN(S)                                                                 \
   extern template void computeJointJacobians<S>(const Model&, Data<S>&, ConstVecRef<S>);           \
   extern template void frameJacobian<S>(const Model&, const Data<S>&, FrameIndex, ReferenceFrame, \
-                                        Eigen::Ref<Mat6X<S>>);                                     \
+                                        Mat6XRef<S>);                                     \
   extern template Motion<S> frameJdotV<S>(const Model&, const Data<S>&, FrameIndex, ReferenceFrame);
 MARMOT_FOR_EACH_SCALAR(MARMOT_DECLARE_JACOBIAN)
 #undef MARMOT_DECLARE_JACOBIAN

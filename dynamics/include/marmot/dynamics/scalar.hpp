@@ -6,6 +6,7 @@
 #include <ceres/jet.h>
 
 #include <Eigen/Core>
+#include <type_traits>
 
 namespace marmot {
 
@@ -14,8 +15,13 @@ namespace marmot {
 inline constexpr int kJetStride = 8;
 using Jet = ceres::Jet<double, kJetStride>;
 
+/// Read-only vector argument. S is not deduced from it (std::type_identity_t): the algorithms take
+/// their scalar from the Data argument, so any Eigen vector of that scalar can be passed.
 template <class S>
-using ConstVecRef = const Eigen::Ref<const Eigen::Matrix<S, Eigen::Dynamic, 1>>&;
+using ConstVecRef = const std::type_identity_t<Eigen::Ref<const Eigen::Matrix<S, Eigen::Dynamic, 1>>>&;
+/// Writable 6 x n matrix argument, S not deduced.
+template <class S>
+using Mat6XRef = std::type_identity_t<Eigen::Ref<Eigen::Matrix<S, 6, Eigen::Dynamic>>>;
 
 }  // namespace marmot
 

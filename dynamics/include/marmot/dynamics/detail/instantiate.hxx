@@ -25,7 +25,7 @@
                                                    ReferenceFrame);                                      \
   template void computeJointJacobians<S>(const Model&, Data<S>&, ConstVecRef<S>);                        \
   template void frameJacobian<S>(const Model&, const Data<S>&, FrameIndex, ReferenceFrame,               \
-                                 Eigen::Ref<Mat6X<S>>);                                                  \
+                                 Mat6XRef<S>);                                                  \
   template Motion<S> frameJdotV<S>(const Model&, const Data<S>&, FrameIndex, ReferenceFrame);            \
   template const VecX<S>& rnea<S>(const Model&, Data<S>&, ConstVecRef<S>, ConstVecRef<S>, ConstVecRef<S>, \
                                   std::span<const FrameWrench<S>>);                                      \

@@ -28,7 +28,7 @@ void computeJointJacobians(const Model& model, Data<S>& data, ConstVecRef<S> q) 
 
 template <class S>
 void frameJacobian(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf,
-                   Eigen::Ref<Mat6X<S>> J) {
+                   Mat6XRef<S> J) {
   detail::checkFrame("frameJacobian", model, frame);
   if (J.cols() != model.nv)
     detail::throwSizeError("frameJacobian", "J (columns)", J.cols(), model.nv, "model.nv");

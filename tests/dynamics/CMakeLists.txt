@@ -1,0 +1,1 @@
+marmot_add_test(test_dynamics_consistency SOURCES test_consistency.cpp)
