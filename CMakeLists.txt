@@ -21,6 +21,7 @@ include(MarmotTargets)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(urdfdom REQUIRED)
+find_package(SUNDIALS REQUIRED COMPONENTS cvodes arkode)
 
 add_subdirectory(dynamics)
 
