@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -95,6 +96,58 @@ void fixTriangleInequality(TiXmlElement* link, std::vector<std::string>& fixes) 
   fixes.push_back(os.str());
 }
 
+/// URDF rpy (R = Rz(yaw) Ry(pitch) Rx(roll)) of a rotation matrix.
+Eigen::Vector3d rpyOf(const Eigen::Matrix3d& R) {
+  const double pitch = std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0)));
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+}
+
+Eigen::Matrix3d rotationOfRpy(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d vectorAttr(const TiXmlElement* e, const char* name) {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  std::istringstream in(attr(e, name));
+  for (int i = 0; i < 3 && (in >> x[i]); ++i) {
+  }
+  return x;
+}
+
+/// Rewrites a full inertia as principal moments on rotated inertial axes. MuJoCo 2.2.2 diagonalises
+/// a full inertia itself by a Jacobi iteration that stops early (errors up to ~1e-7 relative were
+/// seen); a diagonal one it takes exactly. Eigen's decomposition is accurate to ~1e-16.
+void diagonalizeInertia(TiXmlElement* link, std::vector<std::string>& fixes) {
+  TiXmlElement* inertial = link->FirstChildElement("inertial");
+  TiXmlElement* inertia = inertial ? inertial->FirstChildElement("inertia") : nullptr;
+  if (!inertia) return;
+  const double ixy = numberAttr(inertia, "ixy", 0), ixz = numberAttr(inertia, "ixz", 0), iyz = numberAttr(inertia, "iyz", 0);
+  if (ixy == 0.0 && ixz == 0.0 && iyz == 0.0) return;
+  Eigen::Matrix3d I;
+  I << numberAttr(inertia, "ixx", 0), ixy, ixz, ixy, numberAttr(inertia, "iyy", 0), iyz, ixz, iyz,
+      numberAttr(inertia, "izz", 0);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+  // Largest moment first (MuJoCo's order, so it permutes nothing), right-handed axes.
+  Eigen::Matrix3d V = eig.eigenvectors().rowwise().reverse();
+  const Eigen::Vector3d moments = eig.eigenvalues().reverse();
+  if (V.determinant() < 0) V.col(2) = -V.col(2);
+  TiXmlElement* origin = inertial->FirstChildElement("origin");
+  if (!origin) {
+    TiXmlElement fresh("origin");
+    fresh.SetAttribute("xyz", "0 0 0");
+    origin = inertial->InsertBeforeChild(inertial->FirstChild(), fresh)->ToElement();
+  }
+  const Eigen::Vector3d rpy = rpyOf(rotationOfRpy(vectorAttr(origin, "rpy")) * V);
+  origin->SetAttribute("rpy", number(rpy[0]) + " " + number(rpy[1]) + " " + number(rpy[2]));
+  inertia->SetAttribute("ixx", number(moments[0]));
+  inertia->SetAttribute("iyy", number(moments[1]));
+  inertia->SetAttribute("izz", number(moments[2]));
+  for (const char* k : {"ixy", "ixz", "iyz"}) inertia->SetAttribute(k, "0");
+  fixes.push_back("link '" + attr(link, "name") + "': full inertia rewritten as principal moments on rotated axes");
+}
+
 }  // namespace
 
 OracleUrdf makeOracleUrdf(const std::string& urdf_xml, bool floating_base) {
@@ -168,6 +221,7 @@ OracleUrdf makeOracleUrdf(const std::string& urdf_xml, bool floating_base) {
       continue;
     }
     fixTriangleInequality(l, out.fixes);
+    diagonalizeInertia(l, out.fixes);
   }
 
   // Compiler settings that keep the URDF's dynamics (MuJoCo's URDF defaults fuse fixed joints).

@@ -40,6 +40,8 @@ inline constexpr const char* kOracleWorldLink = "world";
 ///  - a moving link (child of a non-fixed joint) without mass gets mass 1e-6 kg and inertia 1e-9 kg m^2;
 ///  - an inertia breaking the triangle inequality gets the smallest δ added to its diagonal
 ///    (δ = C - A - B of its principal moments, plus 1e-10 C so that MuJoCo's check passes);
+///  - a full inertia (non-zero products) is rewritten as its principal moments on rotated inertial
+///    axes (same body to ~1e-16): MuJoCo 2.2.2 diagonalises full inertias only to ~1e-7;
 ///  - floating_base: a root link "world" and a joint "root_joint" of type floating to the original
 ///    root, so marmot (loaded WITHOUT UrdfOptions::floating_base) builds its free-flyer from the URDF
 ///    joint and MuJoCo a free joint;
