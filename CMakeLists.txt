@@ -42,7 +42,9 @@ if(MARMOT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# Installed package: find_package(marmot) gives the same marmot:: targets as in-tree.
+# Installed package: find_package(marmot) gives the same marmot:: targets as in-tree. Keep this
+# block last: the config's find_dependency() list is read from every library added above.
+marmot_config_dependencies(MARMOT_CONFIG_DEPENDENCIES)
 install(EXPORT marmotTargets
   NAMESPACE marmot::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/marmot)

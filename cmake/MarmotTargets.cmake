@@ -1,3 +1,5 @@
+include(MarmotDependencies)
+
 # marmot_add_library(<folder> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 # One library target per folder: marmot_<folder>, exported and aliased as marmot::<folder>.
 function(marmot_add_library name)
@@ -12,6 +14,7 @@ function(marmot_add_library name)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  set_property(GLOBAL APPEND PROPERTY MARMOT_EXPORTED_TARGETS ${target})  # for marmotConfig.cmake
   install(TARGETS ${target} EXPORT marmotTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
