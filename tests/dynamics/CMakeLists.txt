@@ -1,1 +1,4 @@
 marmot_add_test(test_dynamics_consistency SOURCES test_consistency.cpp)
+marmot_add_test(test_dynamics_derivatives SOURCES test_derivatives.cpp)
+marmot_add_test(test_dynamics_configuration SOURCES test_configuration.cpp)
+marmot_add_test(test_dynamics_jet_derivatives SOURCES test_jet_derivatives.cpp)
