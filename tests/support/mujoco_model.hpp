@@ -57,6 +57,7 @@ class MujocoModel {
   /// Loads `xml` (a URDF, normally from makeOracleUrdf) into MuJoCo and builds the index maps to
   /// `model`. Throws std::runtime_error with MuJoCo's message if it refuses the XML, or naming the
   /// joint or link of `model` that MuJoCo lacks or models with another joint type.
+  /// Keeps a pointer to `model`: it must outlive this object.
   MujocoModel(const std::string& xml, const Model& model);
   ~MujocoModel();
   MujocoModel(MujocoModel&&) noexcept;
