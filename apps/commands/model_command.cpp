@@ -1,0 +1,14 @@
+#include "commands/model_command.hpp"
+
+#include "commands/commands.hpp"
+
+namespace marmot::cli {
+
+void addModelCommand(CLI::App& app) {
+  CLI::App* model = app.add_subcommand("model", "Inspect a robot model and evaluate its dynamics");
+  model->require_subcommand(1);
+  addModelInfoCommand(*model);
+  addModelEvalCommand(*model);
+}
+
+}  // namespace marmot::cli
