@@ -24,6 +24,7 @@ find_package(urdfdom REQUIRED)
 find_package(SUNDIALS REQUIRED COMPONENTS cvodes arkode)
 
 add_subdirectory(dynamics)
+add_subdirectory(ocp)
 
 if(MARMOT_BUILD_APPS)
   add_subdirectory(apps)
