@@ -1,1 +1,20 @@
+# bench_dynamics: marmot's rigid-body kernels (double and Jet) against MuJoCo on the shared robots.
+# Run it through bench/run_dynamics_bench.sh for a markdown table (see docs/benchmarks.md).
+# MuJoCo is driven through the oracle support library of tests/support (same corrected URDF, index
+# and coordinate maps), so the benchmarks need the test tree.
+if(NOT TARGET marmot_mujoco_support)
+  message(FATAL_ERROR "bench/ needs tests/support (target marmot_mujoco_support): configure with "
+                      "-DMARMOT_BUILD_TESTS=ON, or -DMARMOT_BUILD_BENCH=OFF")
+endif()
+get_filename_component(MARMOT_BENCH_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/../shared/robots" ABSOLUTE)
 
+add_executable(bench_dynamics
+  bench_dynamics.cpp
+  bench_robots.cpp
+  fused_mujoco_model.cpp
+  marmot_benchmarks.cpp
+  mujoco_benchmarks.cpp)
+target_compile_definitions(bench_dynamics PRIVATE MARMOT_BENCH_ROBOTS_DIR="${MARMOT_BENCH_ROBOTS_DIR}")
+target_compile_options(bench_dynamics PRIVATE -Wall -Wextra)
+target_link_libraries(bench_dynamics PRIVATE marmot::dynamics marmot_mujoco_support benchmark::benchmark
+                                             mujoco::mujoco)
