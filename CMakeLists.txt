@@ -25,6 +25,7 @@ find_package(SUNDIALS REQUIRED COMPONENTS cvodes arkode)
 
 add_subdirectory(dynamics)
 add_subdirectory(ocp)
+add_subdirectory(solvers)
 
 if(MARMOT_BUILD_APPS)
   add_subdirectory(apps)

@@ -1,0 +1,18 @@
+#pragma once
+// Factories of the backends compiled into marmot::solvers (each defined in its own source file;
+// MARMOT_HAVE_<NAME>_BACKEND is set for the ones present). Prefer makeSolver(name).
+#include <memory>
+#include <string>
+
+#include "marmot/solvers/solver.hpp"
+
+namespace marmot::solvers {
+
+/// Ceres trust-region least squares inside an augmented-Lagrangian loop (solvers/src/ceres_*.cpp).
+std::unique_ptr<Solver> makeCeresSolver();
+/// NLopt; algorithm "slsqp" (default), "auglag-lbfgs", "auglag-slsqp", "mma", "ccsaq", "cobyla".
+std::unique_ptr<Solver> makeNloptSolver(const std::string& algorithm);
+/// Ipopt with MUMPS, sparse Jacobians, limited-memory Hessian.
+std::unique_ptr<Solver> makeIpoptSolver();
+
+}  // namespace marmot::solvers

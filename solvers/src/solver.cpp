@@ -1,0 +1,78 @@
+#include "marmot/solvers/solver.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+
+namespace marmot::solvers {
+
+const char* toString(Status s) {
+  switch (s) {
+    case Status::Converged: return "converged";
+    case Status::Infeasible: return "infeasible";
+    case Status::IterationLimit: return "iteration_limit";
+    case Status::TimeLimit: return "time_limit";
+    case Status::NumericalFailure: return "numerical_failure";
+    case Status::InvalidProblem: return "invalid_problem";
+    case Status::NotConverged: return "not_converged";
+  }
+  return "unknown";
+}
+
+bool isUsable(Status s) { return s == Status::Converged; }
+
+void printIteration(std::ostream& os, const IterationRecord& r) {
+  char line[160];
+  if (r.iteration == 0) os << " iter        cost          viol        step      penalty    time[s]\n";
+  std::snprintf(line, sizeof line, "%5d  %14.7e  %10.3e  %10.3e  %9.2e  %9.3f\n", r.iteration, r.cost, r.violation, r.step,
+                r.penalty, r.time_s);
+  os << line;
+}
+
+Result Solver::solve(const ocp::Problem& problem, const Options& options, const ocp::Solution* warm_start) {
+  const auto start = std::chrono::steady_clock::now();
+  Result result;
+  result.solver = name();
+  try {
+    if (!(options.constraint_tolerance > 0.0) || options.max_iterations < 0 || !(options.max_time_s > 0.0))
+      throw std::invalid_argument("solver options: constraint_tolerance and max_time_s must be positive, "
+                                  "max_iterations non-negative");
+    const ocp::Transcription nlp(problem);
+    ocp::Transcription::Point x = warm_start ? nlp.pointFrom(*warm_start) : nlp.initialPoint();
+    {
+      // Reject a problem that cannot even be evaluated at its starting point.
+      VecX<double> r;
+      for (const auto& inst : nlp.instances()) nlp.evaluate(inst, x, r, nullptr);
+    }
+    Result r = doSolve(nlp, x, options);
+    r.solver = result.solver.empty() ? r.solver : result.solver;
+    r.solver = name();
+    r.solution = nlp.solution(x);
+    r.cost = r.solution.cost;
+    r.max_violation = r.solution.max_violation;
+    // A backend may think it converged while the point is infeasible by our measure: say so.
+    if (r.status == Status::Converged && r.max_violation > options.constraint_tolerance) {
+      r.status = Status::NotConverged;
+      r.message += " (but the maximum constraint violation " + std::to_string(r.max_violation) +
+                   " exceeds the tolerance " + std::to_string(options.constraint_tolerance) + ")";
+    }
+    result = std::move(r);
+  } catch (const std::invalid_argument& e) {
+    result.status = Status::InvalidProblem;
+    result.message = e.what();
+  } catch (const std::out_of_range& e) {
+    result.status = Status::InvalidProblem;
+    result.message = e.what();
+  } catch (const std::logic_error& e) {
+    result.status = Status::InvalidProblem;
+    result.message = e.what();
+  } catch (const std::exception& e) {
+    result.status = Status::NumericalFailure;
+    result.message = e.what();
+  }
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace marmot::solvers

@@ -1,0 +1,131 @@
+// The transcription of a Problem: block layout, term instances, costs, violations, and every
+// instance's tangent Jacobian against central finite differences (Euclidean and manifold states).
+#include <gtest/gtest.h>
+
+#include "marmot/dynamics/explicit_integrators.hpp"
+#include "marmot/dynamics/urdf.hpp"
+#include "marmot/ocp/transcription.hpp"
+
+namespace marmot::ocp {
+namespace {
+
+std::shared_ptr<OdeSystem> doubleIntegrator() {
+  return makeOde(std::make_shared<EuclideanSpace>(2), 1, 0, [](const auto& x, const auto& u, const auto&, auto& xdot) {
+    xdot[0] = x[1];
+    xdot[1] = u[0];
+  });
+}
+
+/// Central differences of every instance along each block's tangent, compared to evaluate().
+void expectJacobiansMatchFiniteDifferences(const Transcription& nlp, const Transcription::Point& x, double tol) {
+  for (const auto& inst : nlp.instances()) {
+    VecX<double> r0;
+    std::vector<MatX<double>> J;
+    nlp.evaluate(inst, x, r0, &J);
+    for (std::size_t a = 0; a < inst.blocks.size(); ++a) {
+      if (inst.blocks[a] < 0) continue;
+      const auto& b = nlp.blocks()[inst.blocks[a]];
+      for (int j = 0; j < b.ndx; ++j) {
+        const double h = 1e-6;
+        VecX<double> dz = VecX<double>::Zero(nlp.tangentSize());
+        dz[b.tangent_offset + j] = h;
+        VecX<double> rp, rm;
+        nlp.evaluate(inst, nlp.integrate(x, dz), rp, nullptr);
+        nlp.evaluate(inst, nlp.integrate(x, -dz), rm, nullptr);
+        const VecX<double> fd = (rp - rm) / (2 * h);
+        EXPECT_LT((fd - J[a].col(j)).cwiseAbs().maxCoeff(), tol * (1.0 + fd.cwiseAbs().maxCoeff()))
+            << "term " << nlp.termOf(inst).name << " node " << inst.node << " argument " << a << " column " << j;
+      }
+    }
+  }
+}
+
+TEST(Transcription, LaysOutBlocksAndInstancesOfADoubleIntegrator) {
+  Problem p(10);
+  auto x = p.addState("x", 2, {"pos", "vel"});
+  auto u = p.addInput("u", 1);
+  p.setTimeStep(0.1);
+  p.setDynamics(x, u, doubleIntegrator(), std::make_shared<RungeKutta4>());
+  p.setInitialState(x, Eigen::Vector2d(0, 0));
+  p.setFinalState(x, Eigen::Vector2d(1, 0));
+  p.addResidual("effort", NodeSet::inputs(), {u},
+                makeTerm(1, [](const auto& in, auto r) { r[0] = in[0][0] * std::sqrt(in.dt); }));
+  const Transcription nlp(p);
+  EXPECT_EQ(nlp.blocks().size(), 11u + 10u);
+  EXPECT_EQ(nlp.tangentSize(), 11 * 2 + 10);
+  EXPECT_EQ(nlp.rows(TermKind::Constraint), 10 * 2 + 2 + 2);
+  EXPECT_EQ(nlp.rows(TermKind::Residual), 10);
+
+  Transcription::Point x0 = nlp.initialPoint();
+  // Guess: u = 1 everywhere, states zero: defects are the exact RK4 motion under u = 1.
+  for (const auto& b : nlp.blocks())
+    if (b.variable == u.index) x0[&b - nlp.blocks().data()] = VecX<double>::Constant(1, 1.0);
+  EXPECT_NEAR(nlp.cost(x0), 10 * 0.1 * 1.0, 1e-14);
+  // x_{k+1} ⊖ Φ(x_k): Φ of (0,0) under u=1 for 0.1 s is (0.005, 0.1) exactly (RK4 is exact here).
+  // setFinalState also sets the guess of x_N to (1, 0): the worst defect is the last, 1 - 0.005.
+  EXPECT_NEAR(nlp.maxViolation(x0), 0.995, 1e-14);
+  const Solution s = nlp.solution(x0);
+  const TermReport& dyn = s.term("dynamics");
+  ASSERT_EQ(dyn.nodes.size(), 10u);
+  EXPECT_NEAR(dyn.values[0][0], -0.005, 1e-15);
+  EXPECT_NEAR(dyn.values[0][1], -0.1, 1e-15);
+  EXPECT_NEAR(s.times.back(), 1.0, 1e-14);
+  expectJacobiansMatchFiniteDifferences(nlp, x0, 1e-7);
+}
+
+TEST(Transcription, FreeFinalTimeScalesStepsAndDifferentiatesThroughT) {
+  Problem p(8);
+  auto x = p.addState("x", 2);
+  auto u = p.addInput("u", 1);
+  auto T = p.setFreeFinalTime(2.0, 0.5, 5.0);
+  p.setDynamics(x, u, doubleIntegrator(), std::make_shared<RungeKutta4>());
+  p.addCost("time", NodeSet::final(), {T}, makeTerm(1, [](const auto& in, auto r) { r[0] = in[0][0]; }), 0.0);
+  const Transcription nlp(p);
+  Transcription::Point x0 = nlp.initialPoint();
+  for (std::size_t i = 0; i < x0.size(); ++i) x0[i].setConstant(0.3 + 0.1 * i);
+  x0[nlp.blockOf(T.index, 0)][0] = 2.0;
+  EXPECT_NEAR(nlp.nodeTimes(x0).back(), 2.0, 1e-14);
+  EXPECT_NEAR(nlp.cost(x0), 2.0, 1e-14);
+  expectJacobiansMatchFiniteDifferences(nlp, x0, 1e-7);
+}
+
+TEST(Transcription, ManifoldStatesDifferentiateInTheTangent) {
+  const char* urdf = R"(<robot name="body"><link name="base"><inertial><mass value="2"/>
+      <inertia ixx="0.1" iyy="0.2" izz="0.3" ixy="0" ixz="0" iyz="0"/></inertial></link></robot>)";
+  UrdfOptions opt;
+  opt.floating_base = true;
+  auto space = std::make_shared<MultibodyStateSpace>(buildModelFromUrdfString(urdf, opt));
+  Problem p(4);
+  auto x = p.addState("x", space);
+  auto u = p.addInput("tau", 6);
+  p.setTimeStep(0.05);
+  p.setDynamics(x, u, makeForwardDynamicsOde(space), std::make_shared<RungeKutta4>());
+  p.addResidual("reach", NodeSet::final(), {x},
+                makeTerm(3, [](const auto& in, auto r) { r = in[0].template head<3>() - Eigen::Vector3d(1, 2, 3).cast<typename std::decay_t<decltype(in[0])>::Scalar>(); }));
+  EXPECT_THROW(p.setBounds(x, NodeSet::all(), VecX<double>::Constant(13, -1), VecX<double>::Constant(13, 1)),
+               std::invalid_argument);  // quaternion and free-flyer positions are not linear coordinates
+  const Transcription nlp(p);
+  Transcription::Point x0 = nlp.initialPoint();
+  for (auto& b : nlp.blocks()) {
+    VecX<double> dz = VecX<double>::Random(b.ndx) * 0.5;
+    x0[&b - nlp.blocks().data()] = b.euclidean ? VecX<double>(x0[&b - nlp.blocks().data()] + dz)
+                                                : b.space->integrate(x0[&b - nlp.blocks().data()], dz);
+  }
+  expectJacobiansMatchFiniteDifferences(nlp, x0, 1e-6);
+}
+
+TEST(Transcription, RejectsTermsReadingMissingNodes) {
+  Problem p(5);
+  auto x = p.addState("x", 1);
+  auto u = p.addInput("u", 1);
+  EXPECT_THROW(p.addResidual("bad", NodeSet::all(), {u}, makeTerm(1, [](const auto& in, auto r) { r = in[0]; })),
+               std::out_of_range);
+  EXPECT_THROW(p.addResidual("bad2", NodeSet::final(), {x.next()}, makeTerm(1, [](const auto& in, auto r) { r = in[0]; })),
+               std::out_of_range);
+  EXPECT_THROW(p.setBounds(x, NodeSet::all(), VecX<double>::Constant(1, 1), VecX<double>::Constant(1, 0)),
+               std::invalid_argument);
+  EXPECT_THROW(NodeSet::range(0, 9).resolve(5), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace marmot::ocp
