@@ -26,6 +26,13 @@ void throwZeroQuaternion(const char* algorithm, const Joint& joint) {
                               "' in q has zero norm");
 }
 
+void throwDataMismatch(const char* algorithm, const Model& m, long njoints, long nframes, long nv) {
+  std::ostringstream os;
+  os << algorithm << ": Data was built for another model (it has " << njoints << " joints, " << nframes << " frames, nv "
+     << nv << "; model '" << m.name << "' has " << m.njoints() << ", " << m.nframes() << ", " << m.nv << ")";
+  throw std::invalid_argument(os.str());
+}
+
 void throwBadFrame(const char* algorithm, long frame, long nframes) {
   std::ostringstream os;
   os << algorithm << ": frame index " << frame << " is out of range (model has " << nframes << " frames)";

@@ -184,6 +184,10 @@ class TreeBuilder {
             j.lower = l.lower;
             j.upper = l.upper;
           }
+          if (!(l.velocity >= 0.0) || !(l.effort >= 0.0))
+            fail("joint '" + uj->name + "' has a negative or invalid velocity limit (" + std::to_string(l.velocity) +
+                 ") or effort limit (" + std::to_string(l.effort) + ")");
+          // 0 is what exporters write for "not specified": no limit.
           if (l.velocity > 0.0) j.velocity = l.velocity;
           if (l.effort > 0.0) j.effort = l.effort;
         }

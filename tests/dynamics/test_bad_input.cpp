@@ -135,15 +135,13 @@ TEST(BadInput, NonFiniteJointOriginNamesTheJoint) {
   expectThrowNaming<UrdfError>([&] { buildModelFromUrdfString(urdf); }, {"hinge", "nan"});
 }
 
-// A negative velocity or effort limit is meaningless, but dynamics/src/urdf.cpp reads any value
-// <= 0 as "no limit" (velocity_limit = +inf) without a word. Expected behaviour, documented for
-// the owner of dynamics/ (reject negative values with UrdfError naming the joint); enable once fixed.
-TEST(BadInput, DISABLED_NegativeVelocityLimitNamesTheJoint) {
+// A negative velocity or effort limit is meaningless: refused, naming the joint (0 means "none").
+TEST(BadInput, NegativeVelocityLimitNamesTheJoint) {
   const std::string urdf = oneJointUrdf(kGoodInertial, R"(<limit lower="-1" upper="1" effort="1" velocity="-3"/>)");
   expectThrowNaming<UrdfError>([&] { buildModelFromUrdfString(urdf); }, {"'hinge'", "velocity"});
 }
 
-TEST(BadInput, DISABLED_NegativeEffortLimitNamesTheJoint) {
+TEST(BadInput, NegativeEffortLimitNamesTheJoint) {
   const std::string urdf = oneJointUrdf(kGoodInertial, R"(<limit lower="-1" upper="1" effort="-5" velocity="1"/>)");
   expectThrowNaming<UrdfError>([&] { buildModelFromUrdfString(urdf); }, {"'hinge'", "effort"});
 }
@@ -342,10 +340,9 @@ TEST(BadInput, CenterOfMassOfMasslessModelIsAnError) {
                                        {"centerOfMass", "no mass"});
 }
 
-// Data made from one model and used with another indexes past the end of its arrays (undefined
-// behaviour: heap corruption or a crash), because no algorithm checks that data matches model.
-// Expected behaviour, documented here for the owner of dynamics/ to implement; enable once fixed.
-TEST(BadInput, DISABLED_DataFromAnotherModelIsRejected) {
+// Data made from one model and used with another would index past the end of its arrays: every
+// algorithm checks that the Data matches the Model.
+TEST(BadInput, DataFromAnotherModelIsRejected) {
   const Model small = quietModel(false);  // 6 joints
   const Model big = quietModel(true);     // 7 joints
   Data<double> data(small);

@@ -264,18 +264,15 @@ TEST(UrdfModel, PositionVelocityAndEffortLimits) {
   }
 }
 
-// urdf.hpp promises "depth-first from the root link, children in document order", but
-// dynamics/src/urdf.cpp walks urdfdom's Link::child_joints, which urdfdom fills from its
-// std::map of joints: siblings come in alphabetical order of joint name (here aux_yaw before
-// elbow; Pinocchio, which walks the same lists, has the same order). Expected behaviour as
-// documented; enable once the builder sorts siblings by document position (or the header changes).
-TEST(UrdfModel, DISABLED_JointOrderIsDepthFirstInDocumentOrder) {
-  // upper_arm has two child joints: "elbow" (first in the document, subtree elbow, slider,
-  // wrist) and "aux_yaw" (later in the document, but alphabetically first).
+// Depth-first from the root; siblings in urdfdom's order, alphabetical by joint name, which is
+// Pinocchio's order too (urdf.hpp). upper_arm has two child joints: "elbow" (first in the
+// document, subtree elbow, slider, wrist) and "aux_yaw" (later in the document, alphabetically
+// first), so aux_yaw comes first.
+TEST(UrdfModel, JointOrderIsDepthFirstWithSiblingsInPinocchioOrder) {
   const Model model = loadProjectModel("branched_arm.urdf");
   std::vector<std::string> names;
   for (const Joint& j : model.joints) names.push_back(j.name);
-  const std::vector<std::string> expected = {"universe", "shoulder_yaw", "elbow", "slider", "wrist", "aux_yaw"};
+  const std::vector<std::string> expected = {"universe", "shoulder_yaw", "aux_yaw", "elbow", "slider", "wrist"};
   EXPECT_EQ(names, expected);
   EXPECT_EQ(model.q_names, std::vector<std::string>(expected.begin() + 1, expected.end()));
   EXPECT_EQ(model.v_names, model.q_names);

@@ -23,7 +23,9 @@ struct UrdfError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Joint order is depth-first from the root link, children in document order (docs/notation.md).
+/// Joint order is depth-first from the root link; the child joints of a link are visited in the
+/// order urdfdom lists them, alphabetical by joint name, which is Pinocchio's order, so that q and v
+/// vectors are interchangeable with Pinocchio's (docs/notation.md).
 Model buildModelFromUrdfFile(const std::string& path, const UrdfOptions& options = {});
 Model buildModelFromUrdfString(const std::string& xml, const UrdfOptions& options = {},
                                const std::string& source_name = "<string>");

@@ -20,6 +20,7 @@ inline double singularInertiaTolerance(const Model& model) {
 template <class S>
 const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v,
                    ConstVecRef<S> tau, std::span<const FrameWrench<S>> fext) {
+  detail::checkData("aba", model, data);
   detail::checkQ("aba", model, q);
   detail::checkV("aba", "v", model, v);
   detail::checkV("aba", "tau", model, tau);

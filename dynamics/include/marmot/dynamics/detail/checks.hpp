@@ -50,6 +50,15 @@ template <class Vector>
 void checkV(const char* algorithm, const char* argument, const Model& m, const Vector& v) {
   checkVector(algorithm, argument, v, m.nv, "model.nv", m.v_names);
 }
+[[noreturn]] void throwDataMismatch(const char* algorithm, const Model& m, long njoints, long nframes, long nv);
+
+/// A Data is only valid for the Model it was built from.
+template <class DataT>
+void checkData(const char* algorithm, const Model& m, const DataT& d) {
+  const long nj = static_cast<long>(d.oMi.size()), nf = static_cast<long>(d.oMf.size()), nv = d.tau.size();
+  if (nj != m.njoints() || nf != m.nframes() || nv != m.nv) throwDataMismatch(algorithm, m, nj, nf, nv);
+}
+
 inline void checkFrame(const char* algorithm, const Model& m, FrameIndex f) {
   if (f < 0 || f >= m.nframes()) throwBadFrame(algorithm, f, m.nframes());
 }

@@ -9,6 +9,7 @@ namespace marmot {
 // M(c', c) = J_c'^T Ic_i J_c for every column c of joint i and c' of its ancestors.
 template <class S>
 const MatX<S>& crba(const Model& model, Data<S>& data, ConstVecRef<S> q) {
+  detail::checkData("crba", model, data);
   detail::checkQ("crba", model, q);
   forwardKinematics<S>(model, data, q);
   for (JointIndex i = 1; i < model.njoints(); ++i) {

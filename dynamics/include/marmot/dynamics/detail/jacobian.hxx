@@ -29,6 +29,7 @@ void computeJointJacobians(const Model& model, Data<S>& data, ConstVecRef<S> q) 
 template <class S>
 void frameJacobian(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf,
                    Mat6XRef<S> J) {
+  detail::checkData("frameJacobian", model, data);
   detail::checkFrame("frameJacobian", model, frame);
   if (J.cols() != model.nv)
     detail::throwSizeError("frameJacobian", "J (columns)", J.cols(), model.nv, "model.nv");
@@ -56,6 +57,7 @@ void frameJacobian(const Model& model, const Data<S>& data, FrameIndex frame, Re
 
 template <class S>
 Motion<S> frameJdotV(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf) {
+  detail::checkData("frameJdotV", model, data);
   detail::checkFrame("frameJdotV", model, frame);
   const Frame& fr = model.frames[frame];
   // Acceleration of the joints on the support path when the joint accelerations are zero.

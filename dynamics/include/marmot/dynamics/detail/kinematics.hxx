@@ -7,6 +7,7 @@ namespace marmot {
 
 template <class S>
 void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q) {
+  detail::checkData("forwardKinematics", model, data);
   detail::checkQ("forwardKinematics", model, q);
   for (JointIndex i = 1; i < model.njoints(); ++i) {
     const Joint& j = model.joints[i];
@@ -17,6 +18,7 @@ void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q) {
 
 template <class S>
 void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v) {
+  detail::checkData("forwardKinematics", model, data);
   detail::checkQ("forwardKinematics", model, q);
   detail::checkV("forwardKinematics", "v", model, v);
   for (JointIndex i = 1; i < model.njoints(); ++i) {
@@ -53,6 +55,7 @@ void updateFramePlacements(const Model& model, Data<S>& data) {
 
 template <class S>
 SE3<S> framePlacement(const Model& model, const Data<S>& data, FrameIndex frame) {
+  detail::checkData("framePlacement", model, data);
   detail::checkFrame("framePlacement", model, frame);
   const Frame& fr = model.frames[frame];
   return data.oMi[fr.parent_joint] * fr.placement.template cast<S>();
@@ -76,6 +79,7 @@ Motion<S> expressFrameMotion(const SE3<S>& oMf, const Motion<S>& local, Referenc
 
 template <class S>
 Motion<S> frameVelocity(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf) {
+  detail::checkData("frameVelocity", model, data);
   detail::checkFrame("frameVelocity", model, frame);
   const Frame& fr = model.frames[frame];
   const SE3<S> iMf = fr.placement.template cast<S>();
@@ -85,6 +89,7 @@ Motion<S> frameVelocity(const Model& model, const Data<S>& data, FrameIndex fram
 template <class S>
 Motion<S> frameAcceleration(const Model& model, const Data<S>& data, FrameIndex frame,
                             ReferenceFrame rf) {
+  detail::checkData("frameAcceleration", model, data);
   detail::checkFrame("frameAcceleration", model, frame);
   const Frame& fr = model.frames[frame];
   const SE3<S> iMf = fr.placement.template cast<S>();
@@ -94,6 +99,7 @@ Motion<S> frameAcceleration(const Model& model, const Data<S>& data, FrameIndex 
 template <class S>
 Motion<S> frameClassicalAcceleration(const Model& model, const Data<S>& data, FrameIndex frame,
                                      ReferenceFrame rf) {
+  detail::checkData("frameClassicalAcceleration", model, data);
   detail::checkFrame("frameClassicalAcceleration", model, frame);
   const Frame& fr = model.frames[frame];
   const SE3<S> iMf = fr.placement.template cast<S>();

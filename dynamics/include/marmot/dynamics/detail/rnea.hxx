@@ -76,6 +76,7 @@ void rneaPass(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S
 template <class S>
 const VecX<S>& rnea(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v,
                     ConstVecRef<S> a, std::span<const FrameWrench<S>> fext) {
+  detail::checkData("rnea", model, data);
   detail::checkQ("rnea", model, q);
   detail::checkV("rnea", "v", model, v);
   detail::checkV("rnea", "a", model, a);
@@ -85,6 +86,7 @@ const VecX<S>& rnea(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVe
 
 template <class S>
 const VecX<S>& computeGeneralizedGravity(const Model& model, Data<S>& data, ConstVecRef<S> q) {
+  detail::checkData("computeGeneralizedGravity", model, data);
   detail::checkQ("computeGeneralizedGravity", model, q);
   detail::rneaPass<S, false, false>(model, data, q, q, q, {}, data.g);
   return data.g;
@@ -92,6 +94,7 @@ const VecX<S>& computeGeneralizedGravity(const Model& model, Data<S>& data, Cons
 
 template <class S>
 const VecX<S>& nonLinearEffects(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v) {
+  detail::checkData("nonLinearEffects", model, data);
   detail::checkQ("nonLinearEffects", model, q);
   detail::checkV("nonLinearEffects", "v", model, v);
   detail::rneaPass<S, true, false>(model, data, q, v, v, {}, data.nle);
