@@ -26,6 +26,8 @@ find_package(SUNDIALS REQUIRED COMPONENTS cvodes arkode)
 add_subdirectory(dynamics)
 add_subdirectory(ocp)
 add_subdirectory(solvers)
+add_subdirectory(problems)
+add_subdirectory(constraints)
 
 if(MARMOT_BUILD_APPS)
   add_subdirectory(apps)

@@ -133,4 +133,23 @@ VecX<Jet> MultibodyStateSpace::doIntegrateConfiguration(const ConstVec<Jet>& q, 
   return marmot::integrate<Jet>(model_, q, dq);
 }
 
+// ---- ConfigurationSpace
+
+ConfigurationSpace::ConfigurationSpace(Model model) : model_(std::move(model)) {}
+
+VecX<double> ConfigurationSpace::neutral() const { return neutralConfiguration(model_); }
+
+VecX<double> ConfigurationSpace::doIntegrate(const ConstVec<double>& x, const ConstVec<double>& dx) const {
+  return marmot::integrate<double>(model_, x, dx);
+}
+VecX<Jet> ConfigurationSpace::doIntegrate(const ConstVec<Jet>& x, const ConstVec<Jet>& dx) const {
+  return marmot::integrate<Jet>(model_, x, dx);
+}
+VecX<double> ConfigurationSpace::doDifference(const ConstVec<double>& x0, const ConstVec<double>& x1) const {
+  return marmot::difference<double>(model_, x0, x1);
+}
+VecX<Jet> ConfigurationSpace::doDifference(const ConstVec<Jet>& x0, const ConstVec<Jet>& x1) const {
+  return marmot::difference<Jet>(model_, x0, x1);
+}
+
 }  // namespace marmot

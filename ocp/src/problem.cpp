@@ -38,6 +38,9 @@ std::vector<int> linearCoordinates(const StateSpace& space) {
     for (const Joint& j : m.joints)
       if (j.nq == 1) out[j.idx_q] = j.idx_v;
     for (int i = 0; i < m.nv; ++i) out[m.nq + i] = m.nv + i;
+  } else if (const auto* cs = dynamic_cast<const ConfigurationSpace*>(&space)) {
+    for (const Joint& j : cs->model().joints)
+      if (j.nq == 1) out[j.idx_q] = j.idx_v;
   }
   return out;
 }

@@ -110,4 +110,27 @@ class MultibodyStateSpace final : public StateSpace {
   Model model_;
 };
 
+/// The configuration space of a rigid-body tree alone: x = q (model.nq), dx = dq (model.nv), with
+/// marmot::integrate / marmot::difference. For quasi-static problems, whose states are postures.
+/// First order; Euclidean only for models without free-flyers. Holds its own copy of the model.
+class ConfigurationSpace final : public StateSpace {
+ public:
+  explicit ConfigurationSpace(Model model);
+
+  const Model& model() const { return model_; }
+  int nx() const override { return model_.nq; }
+  int ndx() const override { return model_.nv; }
+  bool isEuclidean() const override { return model_.nq == model_.nv; }
+  /// neutralConfiguration(model).
+  VecX<double> neutral() const override;
+
+ private:
+  VecX<double> doIntegrate(const ConstVec<double>& x, const ConstVec<double>& dx) const override;
+  VecX<Jet> doIntegrate(const ConstVec<Jet>& x, const ConstVec<Jet>& dx) const override;
+  VecX<double> doDifference(const ConstVec<double>& x0, const ConstVec<double>& x1) const override;
+  VecX<Jet> doDifference(const ConstVec<Jet>& x0, const ConstVec<Jet>& x1) const override;
+
+  Model model_;
+};
+
 }  // namespace marmot

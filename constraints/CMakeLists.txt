@@ -1,0 +1,11 @@
+find_package(fcl REQUIRED)
+marmot_add_library(constraints
+  SOURCES
+    src/model_term.cpp
+    src/joint_torque.cpp
+    src/sirom_wrench.cpp
+    src/frame_terms.cpp
+    src/regularisation.cpp
+    src/joint_limits.cpp
+  PUBLIC_DEPS marmot::ocp
+  PRIVATE_DEPS fcl)

@@ -1,0 +1,93 @@
+#pragma once
+// Terms on the placement of a frame (forward kinematics), all with one state argument x (q or
+// (q, v), see StateLayout):
+//
+//   FrameTarget     position p_f - p*, orientation, or approach axis of frame f against a target
+//                   placement oM* (contact locks at a socket, end-effector targets).
+//   FrameHeight     the world z of the frame origin (ground clearance: FrameHeight >= h).
+//   FrameTilt       the world z component of the frame's z axis, cos(tilt) (base kept level:
+//                   FrameTilt >= cos(theta_max)).
+//   FrameLevel      the world x and y components of the frame's z axis (zero when level): the
+//                   same tilt as a least-squares cost.
+//
+// Orientation errors use e = vee(R_err - R_err^T) / 2 with R_err = R*^T R_f, i.e. sin(theta) times
+// the rotation axis in the target frame: smooth, zero exactly at the target (for theta < pi/2).
+// Axis errors are the x and y components, in the target frame, of the frame's z axis: zero when
+// it is aligned with the target's z axis (the SIROM approach axis perpendicular to the socket).
+
+#include <string>
+
+#include "marmot/constraints/model_term.hpp"
+
+namespace marmot::constraints {
+
+enum class TargetMode {
+  Pose,          ///< position (3) and orientation (3)
+  Position,      ///< position (3)
+  PositionAxis,  ///< position (3) and approach axis (2)
+  Axis,          ///< approach axis (2)
+  Orientation,   ///< orientation (3)
+};
+int targetOutputSize(TargetMode mode);
+
+class FrameTarget final : public ModelTerm {
+ public:
+  /// Throws std::out_of_range naming an unknown frame.
+  FrameTarget(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame, const SE3<double>& target,
+              TargetMode mode);
+  int outputSize() const override { return targetOutputSize(mode_); }
+  void evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override;
+  void evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override;
+  const SE3<double>& target() const { return target_; }
+
+ private:
+  template <class S>
+  void eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const;
+  FrameIndex frame_;
+  SE3<double> target_;
+  TargetMode mode_;
+};
+
+class FrameHeight final : public ModelTerm {
+ public:
+  FrameHeight(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame);
+  int outputSize() const override { return 1; }
+  void evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override;
+  void evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override;
+
+ private:
+  template <class S>
+  void eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const;
+  FrameIndex frame_;
+};
+
+class FrameTilt final : public ModelTerm {
+ public:
+  FrameTilt(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame);
+  int outputSize() const override { return 1; }
+  void evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override;
+  void evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override;
+  /// Bounds for tilt <= max_tilt (radians, in [0, pi]).
+  static VecX<double> lowerBounds(double max_tilt);
+  static VecX<double> upperBounds();
+
+ private:
+  template <class S>
+  void eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const;
+  FrameIndex frame_;
+};
+
+class FrameLevel final : public ModelTerm {
+ public:
+  FrameLevel(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame);
+  int outputSize() const override { return 2; }
+  void evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override;
+  void evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override;
+
+ private:
+  template <class S>
+  void eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const;
+  FrameIndex frame_;
+};
+
+}  // namespace marmot::constraints

@@ -1,0 +1,97 @@
+#include "marmot/constraints/frame_terms.hpp"
+
+#include <cmath>
+
+#include "marmot/dynamics/kinematics.hpp"
+
+namespace marmot::constraints {
+
+int targetOutputSize(TargetMode mode) {
+  switch (mode) {
+    case TargetMode::Pose: return 6;
+    case TargetMode::Position: return 3;
+    case TargetMode::PositionAxis: return 5;
+    case TargetMode::Axis: return 2;
+    case TargetMode::Orientation: return 3;
+  }
+  return 0;
+}
+
+namespace {
+
+/// worldMframe at the configuration of a state argument.
+template <class S>
+SE3<S> placementAt(const Model& model, DataPool<S>& pool, const VecX<S>& q, FrameIndex frame) {
+  auto data = pool.acquire();
+  forwardKinematics<S>(model, *data, q);
+  return framePlacement<S>(model, *data, frame);
+}
+
+}  // namespace
+
+FrameTarget::FrameTarget(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame,
+                         const SE3<double>& target, TargetMode mode)
+    : ModelTerm(std::move(model), layout), frame_(model_->frameIndex(frame)), target_(target), mode_(mode) {}
+
+template <class S>
+void FrameTarget::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const {
+  const SE3<S> oMf = placementAt<S>(*model_, pool<S>(), configurationOf(in[0], "FrameTarget"), frame_);
+  const SE3<S> target = target_.cast<S>();
+  int row = 0;
+  if (mode_ == TargetMode::Pose || mode_ == TargetMode::Position || mode_ == TargetMode::PositionAxis) {
+    out.template segment<3>(0) = oMf.p - target.p;
+    row = 3;
+  }
+  const Mat3<S> Rerr = target.R.transpose() * oMf.R;
+  if (mode_ == TargetMode::Pose || mode_ == TargetMode::Orientation) {
+    out[row + 0] = S(0.5) * (Rerr(2, 1) - Rerr(1, 2));
+    out[row + 1] = S(0.5) * (Rerr(0, 2) - Rerr(2, 0));
+    out[row + 2] = S(0.5) * (Rerr(1, 0) - Rerr(0, 1));
+  } else if (mode_ == TargetMode::PositionAxis || mode_ == TargetMode::Axis) {
+    out[row + 0] = Rerr(0, 2);
+    out[row + 1] = Rerr(1, 2);
+  }
+}
+void FrameTarget::evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const { eval(in, out); }
+void FrameTarget::evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const { eval(in, out); }
+
+FrameHeight::FrameHeight(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame)
+    : ModelTerm(std::move(model), layout), frame_(model_->frameIndex(frame)) {}
+
+template <class S>
+void FrameHeight::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const {
+  out[0] = placementAt<S>(*model_, pool<S>(), configurationOf(in[0], "FrameHeight"), frame_).p.z();
+}
+void FrameHeight::evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const { eval(in, out); }
+void FrameHeight::evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const { eval(in, out); }
+
+FrameTilt::FrameTilt(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame)
+    : ModelTerm(std::move(model), layout), frame_(model_->frameIndex(frame)) {}
+
+template <class S>
+void FrameTilt::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const {
+  out[0] = placementAt<S>(*model_, pool<S>(), configurationOf(in[0], "FrameTilt"), frame_).R(2, 2);
+}
+void FrameTilt::evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const { eval(in, out); }
+void FrameTilt::evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const { eval(in, out); }
+
+VecX<double> FrameTilt::lowerBounds(double max_tilt) {
+  if (!(max_tilt >= 0.0) || max_tilt > M_PI)
+    throw std::invalid_argument("FrameTilt: max_tilt must be in [0, pi] rad, got " + std::to_string(max_tilt));
+  return VecX<double>::Constant(1, std::cos(max_tilt));
+}
+VecX<double> FrameTilt::upperBounds() { return VecX<double>::Constant(1, 1.0); }
+
+FrameLevel::FrameLevel(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame)
+    : ModelTerm(std::move(model), layout), frame_(model_->frameIndex(frame)) {}
+
+template <class S>
+void FrameLevel::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const {
+  const SE3<S> oMf = placementAt<S>(*model_, pool<S>(), configurationOf(in[0], "FrameLevel"), frame_);
+  out[0] = oMf.R(0, 2);
+  out[1] = oMf.R(1, 2);
+}
+void FrameLevel::evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const { eval(in, out); }
+void FrameLevel::evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const { eval(in, out); }
+
+}  // namespace marmot::constraints
