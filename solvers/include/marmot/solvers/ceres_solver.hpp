@@ -1,0 +1,57 @@
+#pragma once
+// Settings of the Ceres backend (solvers/src/ceres_*.cpp): an augmented Lagrangian whose inner
+// problems are Ceres trust-region least-squares solves. No Ceres header is included here.
+//
+//   marmot::solvers::CeresSettings s;
+//   s.max_penalty = 1e10;
+//   auto solver = marmot::solvers::makeCeresSolver(s);
+//
+// How the problem becomes least squares (Ceres minimises ½ Σ ρ_i², ρ the Ceres residuals):
+//   residual term (weight w, r)      ρ = sqrt(2 w) r                 ½|ρ|² = w |r|²  (the marmot cost)
+//   general cost c >= lb             ρ = sqrt(2 (c - lb + ε))         ½ρ² = c - lb + ε
+//   constraint row l <= g <= u       ρ = sqrt(μ) (s - Π[l,u](s)),  s = g + λ/μ   (PHR form)
+// so the Ceres objective is the augmented Lagrangian f + Σ μ/2 dist(g + λ/μ, [l,u])² plus a
+// constant. After each inner solve λ ← μ (s - Π[l,u](s)); the penalty μ is kept per constraint row
+// and multiplied by penalty_growth for the rows whose violation did not drop below
+// violation_decrease times its previous value.
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "marmot/solvers/solver.hpp"
+
+namespace marmot::solvers {
+
+/// What one inner Ceres solve did (passed to CeresSettings::on_inner_solve).
+struct CeresInnerSolve {
+  int outer_iteration = 0;
+  int ceres_iterations = 0;      ///< successful + unsuccessful trust-region steps
+  double time_s = 0.0;           ///< wall time of this inner solve
+  double gradient_max_norm = 0.0;  ///< of the augmented Lagrangian (projected on the bounds)
+  bool converged = false;        ///< Ceres reported CONVERGENCE
+  std::string report;            ///< Ceres' BriefReport
+};
+
+struct CeresSettings {
+  int max_inner_iterations = 200;   ///< Ceres iterations per inner solve
+  double initial_penalty = 10.0;    ///< μ of every constraint row at the start
+  double penalty_growth = 10.0;
+  double max_penalty = 1e8;         ///< cap on μ; at the cap a stalled violation means "infeasible"
+  double violation_decrease = 0.25; ///< a row's violation must fall below this factor of its last one
+  /// ε of the general-cost residual sqrt(2 (c - lb + ε)): keeps its derivative finite at c = lb.
+  double cost_epsilon = 1e-9;
+  /// Start from least-squares multipliers when the starting point is nearly feasible (warm starts).
+  bool estimate_initial_multipliers = true;
+  /// "sparse_normal_cholesky" (default: cost linear in N on banded multiple-shooting Jacobians),
+  /// "dense_qr" or "dense_normal_cholesky" (small problems only).
+  std::string linear_solver = "sparse_normal_cholesky";
+  /// Called after every inner solve (monitoring, benchmarks).
+  std::function<void(const CeresInnerSolve&)> on_inner_solve;
+};
+
+/// The Ceres backend with explicit settings; makeCeresSolver() (backends.hpp) uses the defaults.
+/// Throws std::invalid_argument naming the setting if one is out of range.
+std::unique_ptr<Solver> makeCeresSolver(const CeresSettings& settings);
+
+}  // namespace marmot::solvers

@@ -1,0 +1,34 @@
+#pragma once
+// Constraint rows of a Transcription as flat vectors, and least-squares multiplier estimates for
+// warm starts. Private to the Ceres backend.
+
+#include "marmot/ocp/transcription.hpp"
+
+namespace marmot::solvers::detail {
+
+/// Bounds of every constraint row, in Transcription row order (Instance::row).
+struct ConstraintBounds {
+  VecX<double> lower, upper;
+};
+ConstraintBounds constraintBounds(const ocp::Transcription& nlp);
+
+/// g(x) for every constraint row.
+VecX<double> constraintValues(const ocp::Transcription& nlp, const ocp::Transcription::Point& x);
+
+/// max(lower - g, g - upper, 0) per row.
+VecX<double> rowViolations(const VecX<double>& g, const ConstraintBounds& bounds);
+
+/// ∇f(x) + J(x)ᵀ λ in the tangent (size tangentSize()): the gradient of the Lagrangian, and of the
+/// inner augmented-Lagrangian objective when λ is the freshly updated multiplier.
+VecX<double> lagrangianGradient(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
+                                const VecX<double>& lambda);
+
+/// Least-squares multipliers at x: λ minimising |∇f + Jᵀλ| over the rows active at x (equalities,
+/// and inequalities within `active_tolerance` of a bound or beyond it; the others get 0), in the
+/// tangent coordinates not held at a bound. Signs are then projected (λ >= 0 at an upper bound,
+/// <= 0 at a lower one), the convention of the PHR update λ = μ (s - Π(s)). Cost linear in N: the
+/// normal matrix J Jᵀ of multiple shooting is banded and factored by a sparse LDLᵀ.
+VecX<double> leastSquaresMultipliers(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
+                                     const ConstraintBounds& bounds, double active_tolerance);
+
+}  // namespace marmot::solvers::detail

@@ -1,0 +1,303 @@
+// The Ceres backend: an augmented-Lagrangian outer loop around Ceres trust-region solves.
+//
+// Parameter blocks are the Transcription's blocks (ambient values, updated in place in the point
+// `x`); manifold blocks get a StateSpaceManifold. Euclidean coordinates (and the linear coordinates
+// of manifold blocks) carry Ceres bounds. Residual forms: marmot/solvers/ceres_solver.hpp.
+//
+// Outer iteration k: solve min_x f(x) + Σ_i μ_i/2 dist(g_i(x) + λ_i/μ_i, [l_i, u_i])² with Ceres from
+// the previous point, then λ_i ← μ_i (s_i - Π(s_i)) and μ_i ← growth μ_i (capped) for each row whose
+// violation did not fall below violation_decrease times its previous value. The stationarity of the
+// Lagrangian f + λᵀg with the updated λ (which equals the gradient of the inner objective) is
+// computed from the transcription's Jacobians and projected on the bounds.
+//
+// Active bounds: see ceres_bounds.hpp (coordinates held on a bound are locked between inner solves).
+//
+// Stop: Converged when max violation <= constraint_tolerance, Ceres converged and the active set of
+// bounds did not change; Infeasible when
+// every violated row is at the penalty cap and the violation stalls for two outer iterations;
+// IterationLimit / TimeLimit; NumericalFailure when Ceres fails.
+
+#include <ceres/ceres.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "ceres_bounds.hpp"
+#include "ceres_manifold.hpp"
+#include "ceres_multipliers.hpp"
+#include "ceres_terms.hpp"
+#include "marmot/solvers/backends.hpp"
+#include "marmot/solvers/ceres_solver.hpp"
+
+namespace marmot::solvers {
+
+namespace {
+
+using detail::EvaluationErrors;
+using detail::InstanceCostFunction;
+using detail::MultiplierState;
+using detail::StateSpaceManifold;
+using ocp::TermKind;
+using Clock = std::chrono::steady_clock;
+
+std::string format(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", v);
+  return buf;
+}
+
+ceres::LinearSolverType linearSolverType(const std::string& name) {
+  if (name == "sparse_normal_cholesky") return ceres::SPARSE_NORMAL_CHOLESKY;
+  if (name == "dense_qr") return ceres::DENSE_QR;
+  if (name == "dense_normal_cholesky") return ceres::DENSE_NORMAL_CHOLESKY;
+  throw std::invalid_argument("CeresSettings::linear_solver: unknown '" + name +
+                              "' (known: sparse_normal_cholesky, dense_qr, dense_normal_cholesky)");
+}
+
+void checkSettings(const CeresSettings& s) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("CeresSettings: " + what); };
+  if (s.max_inner_iterations < 1) fail("max_inner_iterations must be >= 1");
+  if (!(s.initial_penalty > 0.0)) fail("initial_penalty must be positive");
+  if (!(s.penalty_growth > 1.0)) fail("penalty_growth must be > 1");
+  if (!(s.max_penalty >= s.initial_penalty)) fail("max_penalty must be >= initial_penalty");
+  if (!(s.violation_decrease > 0.0 && s.violation_decrease < 1.0)) fail("violation_decrease must be in (0, 1)");
+  if (!(s.cost_epsilon > 0.0)) fail("cost_epsilon must be positive");
+  linearSolverType(s.linear_solver);
+}
+
+/// The Ceres problem of a transcription: parameter blocks on x's storage, bounds, one residual block
+/// per instance that reads a decision block.
+struct CeresModel {
+  std::map<const StateSpace*, std::unique_ptr<StateSpaceManifold>> manifold_of_space;
+  std::vector<const StateSpaceManifold*> manifolds;  // per block
+  std::unique_ptr<ceres::Problem> problem;
+  std::vector<char> in_problem;  // per block: a Ceres parameter block
+  int residual_blocks = 0;
+
+  CeresModel(const ocp::Transcription& nlp, ocp::Transcription::Point& x, const MultiplierState& multipliers,
+             double cost_epsilon, EvaluationErrors& errors) {
+    ceres::Problem::Options po;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    problem = std::make_unique<ceres::Problem>(po);
+    const auto& blocks = nlp.blocks();
+    manifolds.assign(blocks.size(), nullptr);
+    std::vector<char>& used = in_problem;
+    used.assign(blocks.size(), 0);
+    for (const auto& inst : nlp.instances())
+      for (int b : inst.blocks)
+        if (b >= 0) used[b] = 1;
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      const auto& b = blocks[i];
+      if (!b.euclidean) {
+        auto& m = manifold_of_space[b.space];
+        if (!m) m = std::make_unique<StateSpaceManifold>(*b.space);
+        manifolds[i] = m.get();
+      }
+      if (!used[i]) continue;
+      problem->AddParameterBlock(x[i].data(), b.nx, manifolds[i] ? const_cast<StateSpaceManifold*>(manifolds[i]) : nullptr);
+      for (int c = 0; c < b.nx; ++c) {
+        if (b.linear[c] < 0) continue;
+        if (std::isfinite(b.lower[c])) problem->SetParameterLowerBound(x[i].data(), c, b.lower[c]);
+        if (std::isfinite(b.upper[c])) problem->SetParameterUpperBound(x[i].data(), c, b.upper[c]);
+      }
+    }
+    for (const auto& inst : nlp.instances()) {
+      std::vector<int> params = detail::distinctBlocks(inst);
+      if (params.empty()) continue;  // a term of parameters only: constant
+      std::vector<double*> ptrs;
+      for (int b : params) ptrs.push_back(x[b].data());
+      problem->AddResidualBlock(new InstanceCostFunction(nlp, inst, params, manifolds, &multipliers, cost_epsilon, &errors),
+                                nullptr, ptrs);
+      ++residual_blocks;
+    }
+  }
+};
+
+/// Puts the linear coordinates of every block into its bounds (a warm start may lie outside them;
+/// Ceres refuses such a start).
+void clampIntoBounds(const ocp::Transcription& nlp, ocp::Transcription::Point& x) {
+  for (std::size_t i = 0; i < nlp.blocks().size(); ++i) {
+    const auto& b = nlp.blocks()[i];
+    for (int c = 0; c < b.nx; ++c)
+      if (b.linear[c] >= 0) x[i][c] = std::clamp(x[i][c], b.lower[c], b.upper[c]);
+  }
+}
+
+/// A general cost below its declared lower bound at the start cannot be written as a square: say
+/// which one (InvalidProblem) before Ceres sees it.
+void checkCostLowerBounds(const ocp::Transcription& nlp, const ocp::Transcription::Point& x) {
+  VecX<double> c;
+  for (const auto& inst : nlp.instances()) {
+    const ocp::Term& t = nlp.termOf(inst);
+    if (t.kind != TermKind::Cost) continue;
+    nlp.evaluate(inst, x, c, nullptr);
+    if (!(c[0] >= t.cost_lower_bound))
+      throw std::invalid_argument("cost term '" + t.name + "' at node " + std::to_string(inst.node) + " is " +
+                                  std::to_string(c[0]) + " at the start, below its declared lower bound " +
+                                  std::to_string(t.cost_lower_bound) +
+                                  " (the Ceres backend writes c - lower_bound as a square; pass a valid lower_bound "
+                                  "to addCost)");
+  }
+}
+
+class CeresSolver final : public Solver {
+ public:
+  explicit CeresSolver(CeresSettings settings) : settings_(std::move(settings)) { checkSettings(settings_); }
+  std::string name() const override { return "ceres"; }
+
+ protected:
+  Result doSolve(const ocp::Transcription& nlp, ocp::Transcription::Point& x, const Options& options) override;
+
+ private:
+  CeresSettings settings_;
+};
+
+Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::Point& x, const Options& options) {
+  const auto start = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  std::ostream& log = options.log ? *options.log : std::cout;
+  const double tol = options.constraint_tolerance;
+  Result result;
+
+  clampIntoBounds(nlp, x);
+  checkCostLowerBounds(nlp, x);
+  const int m = nlp.rows(TermKind::Constraint);
+  const detail::ConstraintBounds bounds = detail::constraintBounds(nlp);
+  MultiplierState multipliers{VecX<double>::Zero(m), VecX<double>::Constant(m, settings_.initial_penalty)};
+  EvaluationErrors errors;
+  CeresModel model(nlp, x, multipliers, settings_.cost_epsilon, errors);
+  detail::BoundActiveSet active_bounds(nlp);
+
+  double violation = nlp.maxViolation(x);
+  if (settings_.estimate_initial_multipliers && m > 0 && violation <= std::max(1e-3, 100 * tol))
+    multipliers.lambda = detail::leastSquaresMultipliers(nlp, x, bounds, std::max(tol, 1e-8));
+
+  IterationRecord rec{0, nlp.cost(x), violation, 0.0, m > 0 ? settings_.initial_penalty : 0.0, elapsed()};
+  result.log.push_back(rec);
+  if (options.verbosity >= 1) printIteration(log, rec);
+
+  if (model.residual_blocks == 0) {
+    result.status = violation <= tol ? Status::Converged : Status::Infeasible;
+    result.message = "nothing to optimise: no term reads a decision variable; max violation " + format(violation);
+    return result;
+  }
+
+  ceres::Solver::Options co;
+  co.linear_solver_type = linearSolverType(settings_.linear_solver);
+  co.num_threads = std::max(1, options.threads);
+  co.max_num_iterations = settings_.max_inner_iterations;
+  co.function_tolerance = options.cost_tolerance;
+  co.gradient_tolerance = options.optimality_tolerance;
+  co.parameter_tolerance = options.step_tolerance;
+  co.logging_type = options.verbosity >= 2 ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  co.minimizer_progress_to_stdout = options.verbosity >= 2;
+
+  VecX<double> previous_rows = VecX<double>::Constant(m, std::numeric_limits<double>::infinity());
+  double previous_violation = std::numeric_limits<double>::infinity();
+  int stalled = 0, ceres_iterations = 0;
+  double stationarity = std::numeric_limits<double>::quiet_NaN(), ceres_gradient = stationarity;
+  std::string last_report, reason;
+  result.status = Status::IterationLimit;
+  reason = "reached max_iterations = " + std::to_string(options.max_iterations) + " outer iterations";
+
+  for (int k = 1; k <= options.max_iterations; ++k) {
+    const double remaining = options.max_time_s - elapsed();
+    if (remaining <= 0.0) {
+      result.status = Status::TimeLimit;
+      reason = "reached max_time_s = " + format(options.max_time_s) + " s";
+      break;
+    }
+    co.max_solver_time_in_seconds = remaining;
+    const ocp::Transcription::Point before = x;
+    ceres::Solver::Summary summary;
+    const auto inner_start = Clock::now();
+    ceres::Solve(co, model.problem.get(), &summary);
+    const double inner_time = std::chrono::duration<double>(Clock::now() - inner_start).count();
+    result.iterations = k;
+    const int inner_iterations = std::max(0, summary.num_successful_steps) + std::max(0, summary.num_unsuccessful_steps);
+    ceres_iterations += inner_iterations;
+    last_report = summary.BriefReport();
+    if (!summary.iterations.empty()) ceres_gradient = summary.iterations.back().gradient_max_norm;
+    const bool inner_converged = summary.termination_type == ceres::CONVERGENCE;
+    if (options.verbosity >= 2) log << "  ceres: " << last_report << "\n";
+    if (settings_.on_inner_solve)
+      settings_.on_inner_solve(
+          CeresInnerSolve{k, inner_iterations, inner_time, ceres_gradient, inner_converged, last_report});
+
+    if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE) {
+      result.status = Status::NumericalFailure;
+      const std::string err = errors.take();
+      reason = "Ceres failed in outer iteration " + std::to_string(k) + ": " + summary.message +
+               (err.empty() ? "" : " (" + err + ")");
+      break;
+    }
+
+    const VecX<double> g = detail::constraintValues(nlp, x);
+    const VecX<double> rows = detail::rowViolations(g, bounds);
+    violation = nlp.maxViolation(x);
+    // First-order multiplier update (PHR): λ = μ (s - Π(s)), s = g + λ/μ.
+    for (int i = 0; i < m; ++i) {
+      const double s = g[i] + multipliers.lambda[i] / multipliers.mu[i];
+      multipliers.lambda[i] = multipliers.mu[i] * (s - std::clamp(s, bounds.lower[i], bounds.upper[i]));
+    }
+    // Stationarity of the Lagrangian with the updated multipliers, projected on the bounds; the
+    // bounds the gradient pushes against are locked for the next inner solve.
+    const VecX<double> grad = detail::lagrangianGradient(nlp, x, multipliers.lambda);
+    stationarity = active_bounds.stationarity(x, grad);
+    const bool active_set_changed = active_bounds.update(x, grad);
+    active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);
+    rec = IterationRecord{k, nlp.cost(x), violation, nlp.difference(before, x).norm(),
+                          m > 0 ? multipliers.mu.maxCoeff() : 0.0, elapsed()};
+    result.log.push_back(rec);
+    if (options.verbosity >= 1) printIteration(log, rec);
+
+    if (violation <= tol && inner_converged && !active_set_changed) {
+      result.status = Status::Converged;
+      reason = "converged";
+      break;
+    }
+    if (summary.termination_type == ceres::NO_CONVERGENCE && elapsed() >= options.max_time_s) {
+      result.status = Status::TimeLimit;
+      reason = "reached max_time_s = " + format(options.max_time_s) + " s inside Ceres";
+      break;
+    }
+    // Penalties: grow on the rows whose violation did not drop enough.
+    bool violated_rows_at_cap = violation > tol;
+    for (int i = 0; i < m; ++i) {
+      if (rows[i] > tol && rows[i] > settings_.violation_decrease * previous_rows[i])
+        multipliers.mu[i] = std::min(multipliers.mu[i] * settings_.penalty_growth, settings_.max_penalty);
+      if (rows[i] > tol && multipliers.mu[i] < settings_.max_penalty) violated_rows_at_cap = false;
+    }
+    stalled = (violated_rows_at_cap && violation > 0.9 * previous_violation) ? stalled + 1 : 0;
+    if (stalled >= 2) {
+      result.status = Status::Infeasible;
+      reason = "locally infeasible: the penalty is at its cap " + format(settings_.max_penalty) +
+               " and the constraint violation stalled at " + format(violation);
+      break;
+    }
+    previous_rows = rows;
+    previous_violation = violation;
+  }
+
+  std::ostringstream msg;
+  msg << reason << "; " << result.iterations << " outer / " << ceres_iterations << " Ceres iterations, max violation "
+      << format(violation) << " (tolerance " << format(tol) << "), stationarity (projected |grad L|_inf) " << format(stationarity)
+      << ", " << active_bounds.lockedCount() << " coordinates on an active bound"
+      << "; last Ceres solve: " << last_report;
+  result.message = msg.str();
+  return result;
+}
+
+}  // namespace
+
+std::unique_ptr<Solver> makeCeresSolver(const CeresSettings& settings) {
+  return std::make_unique<CeresSolver>(settings);
+}
+
+std::unique_ptr<Solver> makeCeresSolver() { return makeCeresSolver(CeresSettings{}); }
+
+}  // namespace marmot::solvers
