@@ -25,6 +25,8 @@ find_package(SUNDIALS REQUIRED COMPONENTS cvodes arkode)
 
 add_subdirectory(dynamics)
 add_subdirectory(ocp)
+find_package(mujoco REQUIRED)  # the executor's in-process simulator
+add_subdirectory(executor)
 add_subdirectory(solvers)
 add_subdirectory(problems)
 add_subdirectory(constraints)

@@ -1,0 +1,76 @@
+#pragma once
+// The robot side of the UDP link: a joint-level controller backed by a MujocoSimulation, running
+// at its own fixed rate on absolute deadlines. Each cycle it drains the socket (every invalid
+// packet is counted by reason and ignored; a command older than the newest applied one is ignored),
+// applies the newest command for one period, and sends its state to the last sender.
+// If no valid command arrives for `command_timeout`, it holds: position at the measurement taken
+// when the timeout expired, with hold stiffness and damping and gravity compensated. A new command
+// ends the hold.
+
+#include <atomic>
+#include <mutex>
+#include <cstdint>
+#include <string>
+
+#include "marmot/executor/mujoco_simulation.hpp"
+#include "marmot/executor/protocol.hpp"
+#include "marmot/executor/udp_socket.hpp"
+
+namespace marmot::executor {
+
+struct UdpRobotEndpointOptions {
+  std::string bind_host = "127.0.0.1";
+  std::uint16_t port = 0;         ///< 0: any free port (see UdpRobotEndpoint::port())
+  bool allow_remote = false;      ///< needed to bind outside 127.0.0.0/8
+  double rate_hz = 1000.0;
+  double command_timeout = 0.05;  ///< s without a valid command before holding
+  double hold_stiffness = 200.0, hold_damping = 10.0;
+  bool real_time = true;          ///< false: no sleeping (tests of the packet handling)
+};
+
+struct UdpRobotStatistics {
+  std::uint64_t cycles = 0;
+  std::uint64_t commands_received = 0;   ///< valid commands applied or superseded
+  std::uint64_t commands_lost = 0;       ///< gaps in the command sequence
+  std::uint64_t commands_stale = 0;      ///< older than or equal to the newest one (ignored)
+  std::uint64_t heartbeats_received = 0;
+  std::uint64_t states_sent = 0;
+  std::uint64_t hold_events = 0;         ///< entries into hold after a timeout
+  protocol::RejectCounters rejects;
+  bool holding = true;
+  double last_hold_entry_time = -1;      ///< simulation time of the last entry into hold
+  std::string text() const;
+};
+
+class UdpRobotEndpoint {
+ public:
+  UdpRobotEndpoint(MujocoSimulation& simulation, UdpRobotEndpointOptions options);
+  std::uint16_t port() const { return socket_.localPort(); }
+  /// Runs cycles until `stop` becomes true (or `max_cycles` cycles when > 0).
+  void run(const std::atomic<bool>& stop, std::uint64_t max_cycles = 0);
+  /// One cycle (non-real-time use): drain, control, step, send.
+  void cycle();
+  /// Thread-safe copy of the counters.
+  UdpRobotStatistics statistics() const;
+
+ private:
+  void handlePacket(std::span<const std::uint8_t> packet, const UdpEndpoint& from);
+
+  MujocoSimulation& sim_;
+  UdpRobotEndpointOptions options_;
+  UdpSocket socket_;
+  mutable std::mutex stats_mutex_;
+  UdpRobotStatistics stats_;
+  bool have_peer_ = false;
+  UdpEndpoint peer_;
+  bool have_command_ = false;
+  CommandFrame command_;
+  std::uint32_t last_command_sequence_ = 0;
+  double last_command_time_ = -1e9;  // simulation time
+  bool holding_ = true;
+  std::vector<JointCommand> hold_command_;
+  std::uint32_t state_sequence_ = 0;
+  std::vector<std::uint8_t> buffer_;
+};
+
+}  // namespace marmot::executor

@@ -1,0 +1,407 @@
+#include "marmot/executor/executor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "marmot/dynamics/data.hpp"
+#include "marmot/dynamics/rnea.hpp"
+#include "marmot/executor/command_log.hpp"
+#include "marmot/executor/interpolation.hpp"
+#include "marmot/executor/trajectory_validation.hpp"
+
+namespace marmot::executor {
+
+const char* toString(Feedforward f) {
+  switch (f) {
+    case Feedforward::Automatic: return "automatic";
+    case Feedforward::TrajectoryEffort: return "trajectory effort";
+    case Feedforward::InverseDynamics: return "inverse dynamics";
+    case Feedforward::Gravity: return "gravity";
+    case Feedforward::None: return "none";
+  }
+  return "?";
+}
+
+std::string ExecutorResult::summary() const {
+  std::ostringstream out;
+  out.precision(4);
+  out << (completed() ? "completed" : "ABORTED: " + abort.text) << "\n";
+  out << "streamed " << streamed << " s of " << played_duration << " s after a ramp-in of " << ramp_time
+      << " s; " << commands_sent << " commands sent, " << states_received << " states received\n";
+  out << "tracking error max " << max_tracking_error << ", rms " << rms_tracking_error << " (rad or m)";
+  for (const JointTracking& j : tracking) out << "; " << j.joint << " max " << j.max_error << " rms " << j.rms_error;
+  out << "\ntiming: " << timing.text();
+  if (link.commands_sent > 0 || link.states_received > 0) {
+    out << "\nlink: " << link.commands_sent << " commands sent, robot received " << link.robot_commands_received
+        << " (lost " << link.robot_commands_lost << "), " << link.states_received << " states received (lost "
+        << link.states_lost << "), " << link.packets_rejected << " packets rejected here, "
+        << link.robot_packets_rejected << " by the robot";
+  }
+  return out.str();
+}
+
+namespace {
+
+struct JointMap {
+  std::vector<int> column;  ///< per controller joint: trajectory column
+  std::vector<int> idx_v;   ///< per controller joint: model velocity index
+  std::vector<int> traj_idx_q;  ///< per trajectory column: model configuration index
+};
+
+JointMap mapJoints(const Model& model, const std::vector<std::string>& controller_joints,
+                   const JointTrajectory& trajectory) {
+  JointMap map;
+  std::vector<std::string> problems;
+  for (const std::string& name : controller_joints) {
+    if (!model.hasJoint(name) || model.joints[model.jointIndex(name)].nv != 1) {
+      problems.push_back("controller joint '" + name + "' is not a 1-DoF joint of model '" + model.name + "'");
+      continue;
+    }
+    const auto column = trajectory.column(name);
+    if (!column) {
+      problems.push_back("the trajectory has no column for controller joint '" + name + "'");
+      continue;
+    }
+    map.column.push_back(*column);
+    map.idx_v.push_back(model.joints[model.jointIndex(name)].idx_v);
+  }
+  if (!problems.empty()) {
+    std::string text = "cannot stream this trajectory to this controller: ";
+    for (std::size_t i = 0; i < problems.size(); ++i) text += (i ? "; " : "") + problems[i];
+    throw std::invalid_argument(text);
+  }
+  for (const std::string& name : trajectory.joint_names)
+    map.traj_idx_q.push_back(model.joints[model.jointIndex(name)].idx_q);
+  return map;
+}
+
+void checkOptions(const ExecutorOptions& o, int joints) {
+  const auto positive = [](double x) { return std::isfinite(x) && x > 0; };
+  const auto nonnegative = [](double x) { return std::isfinite(x) && x >= 0; };
+  std::vector<std::string> bad;
+  if (!positive(o.rate_hz) || o.rate_hz > 100000) bad.push_back("rate must be in (0, 100000] Hz");
+  if (!std::isfinite(o.slowdown) || o.slowdown < 1e-3) bad.push_back("slow-down factor must be >= 0.001");
+  if (!nonnegative(o.stiffness) || !nonnegative(o.damping)) bad.push_back("stiffness and damping must be >= 0");
+  if (o.stiffness_per_joint.size() != 0 && o.stiffness_per_joint.size() != joints)
+    bad.push_back("stiffness_per_joint needs one value per controller joint");
+  if (o.damping_per_joint.size() != 0 && o.damping_per_joint.size() != joints)
+    bad.push_back("damping_per_joint needs one value per controller joint");
+  if (!positive(o.ramp_speed) || !nonnegative(o.min_ramp_time)) bad.push_back("ramp speed must be > 0, minimum ramp time >= 0");
+  if (!nonnegative(o.final_hold) || !nonnegative(o.safe_hold_duration)) bad.push_back("hold durations must be >= 0");
+  if (!positive(o.safety.feedback_timeout)) bad.push_back("feedback timeout must be > 0");
+  if (!positive(o.safety.max_tracking_error)) bad.push_back("tracking error limit must be > 0");
+  if (o.safety.max_consecutive_missed < 1) bad.push_back("missed-deadline limit must be >= 1");
+  if (!nonnegative(o.safety.joint_limit_margin)) bad.push_back("joint limit margin must be >= 0");
+  if (!bad.empty()) {
+    std::string text = "bad executor options: ";
+    for (std::size_t i = 0; i < bad.size(); ++i) text += (i ? "; " : "") + bad[i];
+    throw std::invalid_argument(text);
+  }
+}
+
+}  // namespace
+
+Executor::Executor(const Model& model, JointController& controller, ExecutorOptions options, LoopClock* clock)
+    : model_(model), controller_(controller), options_(std::move(options)), clock_(clock) {
+  if (!clock_) {
+    own_clock_ = std::make_unique<MonotonicClock>();
+    clock_ = own_clock_.get();
+  }
+}
+
+Executor::~Executor() = default;
+
+ExecutorResult Executor::run(const JointTrajectory& trajectory) {
+  const std::vector<std::string>& names = controller_.jointNames();
+  const int n = static_cast<int>(names.size());
+  checkOptions(options_, n);
+  requireValidTrajectory(trajectory, model_);
+  const JointMap map = mapJoints(model_, names, trajectory);
+  const bool fixed_base = !model_.hasFreeFlyerRoot() && model_.nq == model_.nv;
+
+  Feedforward ff = options_.feedforward;
+  if (ff == Feedforward::Automatic)
+    ff = trajectory.hasEffort() ? Feedforward::TrajectoryEffort
+                                : (fixed_base ? Feedforward::InverseDynamics : Feedforward::None);
+  if (ff == Feedforward::TrajectoryEffort && !trajectory.hasEffort())
+    throw std::invalid_argument("feed-forward from the trajectory's effort was asked for, but it has none");
+  if ((ff == Feedforward::InverseDynamics || ff == Feedforward::Gravity) && !fixed_base)
+    throw std::invalid_argument(std::string("feed-forward by ") + toString(ff) +
+                                " needs a fixed-base model; give the trajectory an effort column instead");
+
+  // Per-joint constants, controller order.
+  Eigen::VectorXd stiffness = options_.stiffness_per_joint.size() ? options_.stiffness_per_joint
+                                                                  : Eigen::VectorXd::Constant(n, options_.stiffness);
+  Eigen::VectorXd damping = options_.damping_per_joint.size() ? options_.damping_per_joint
+                                                              : Eigen::VectorXd::Constant(n, options_.damping);
+  Eigen::VectorXd lower(n), upper(n);
+  for (int j = 0; j < n; ++j) {
+    const Joint& joint = model_.joints[model_.jointIndex(names[j])];
+    lower[j] = joint.bounded ? joint.lower : -INFINITY;
+    upper[j] = joint.bounded ? joint.upper : INFINITY;
+  }
+  const SafetyMonitor safety(options_.safety, names, lower, upper);
+  const TrajectoryInterpolator interpolator(trajectory, options_.slowdown);
+  Data<double> data(model_);
+  Eigen::VectorXd q_full = Eigen::VectorXd::Zero(model_.nq), v_full = Eigen::VectorXd::Zero(model_.nv),
+                  a_full = Eigen::VectorXd::Zero(model_.nv);
+
+  const double period = 1.0 / options_.rate_hz;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / options_.rate_hz));
+  std::unique_ptr<CommandLog> log;
+  if (!options_.log_path.empty()) log = std::make_unique<CommandLog>(options_.log_path, names, options_.log_flush_interval);
+
+  ExecutorResult result;
+  result.played_duration = interpolator.duration();
+
+  // 1. The robot's first state.
+  StateFrame state;
+  {
+    const std::int64_t give_up = monotonicNowNs() + static_cast<std::int64_t>(options_.first_state_timeout * 1e9);
+    while (!controller_.readState(state)) {
+      if (monotonicNowNs() > give_up)
+        throw std::runtime_error("no state from the robot (" + controller_.describe() + ") within " +
+                                 std::to_string(options_.first_state_timeout) + " s: is it running?");
+      controller_.keepAlive();
+      MonotonicClock().sleepUntilNs(monotonicNowNs() + 10'000'000);
+    }
+    if (state.q.size() != n || state.v.size() != n)
+      throw std::runtime_error("the robot's state has " + std::to_string(state.q.size()) + " joints, expected " +
+                               std::to_string(n));
+    if (auto bad = safety.checkState(state))
+      throw std::runtime_error("refusing to start: " + bad->text);
+  }
+  if (log) log->logState(0.0, state);
+  const Eigen::VectorXd q_start = state.q;
+  std::uint64_t last_state_sequence = state.sequence;
+  result.states_received = 1;
+
+  // Ramp from the measured position to the first sample.
+  const TrajectorySample first = interpolator.sample(0.0);
+  double largest_step = 0;
+  for (int j = 0; j < n; ++j) largest_step = std::max(largest_step, std::abs(first.q[map.column[j]] - q_start[j]));
+  const double ramp_time = std::max(options_.min_ramp_time, largest_step / options_.ramp_speed);
+  result.ramp_time = ramp_time;
+  const double stream_end = ramp_time + interpolator.duration();
+  const double run_end = stream_end + options_.final_hold;
+
+  const auto expected_cycles = static_cast<std::size_t>(run_end / period) + 16;
+  TimingStatistics timing(period, std::min<std::size_t>(expected_cycles, 50'000'000));
+
+  // Gravity compensation for the safe hold (fixed base only), at the measured position.
+  const auto holdEffort = [&](const StateFrame& s) -> Eigen::VectorXd {
+    if (!fixed_base || s.q.size() != n) return Eigen::VectorXd::Zero(n);
+    for (std::size_t c = 0; c < map.traj_idx_q.size(); ++c) q_full[map.traj_idx_q[c]] = first.q[c];
+    for (int j = 0; j < n; ++j) q_full[model_.joints[model_.jointIndex(names[j])].idx_q] = s.q[j];
+    const VecX<double>& g = computeGeneralizedGravity(model_, data, q_full);
+    Eigen::VectorXd out(n);
+    for (int j = 0; j < n; ++j) out[j] = g[map.idx_v[j]];
+    return out;
+  };
+
+  TrajectorySample sample;
+  CommandFrame command;
+  command.period = period;
+  command.joints.resize(n);
+  Eigen::VectorXd commanded_q = q_start;  // position sent in the previous cycle
+  Eigen::VectorXd q_des(n), v_des(n), a_des(n), e_des(n);
+  Eigen::VectorXd err_sq_sum = Eigen::VectorXd::Zero(n), err_max = Eigen::VectorXd::Zero(n);
+  std::uint64_t tracked_cycles = 0;
+  std::optional<AbortReason> abort;
+
+  const std::int64_t origin = clock_->nowNs() + period_ns;  // first deadline one period ahead
+  std::int64_t last_state_ns = clock_->nowNs();
+  std::int64_t k = 0;               // deadline index
+  double played = 0;                // s of ramp + trajectory + hold played (frozen while paused)
+  int consecutive_missed = 0;
+  double next_progress = 0;
+  std::uint32_t sequence = 0;
+  if (log) log->logEvent(0.0, "start: " + controller_.describe() + ", ramp-in " + std::to_string(ramp_time) + " s");
+
+  const auto loopTime = [&](std::int64_t ns) { return (ns - origin) * 1e-9 + period; };
+
+  for (;;) {
+    const std::int64_t deadline = origin + k * period_ns;
+    clock_->sleepUntilNs(deadline);
+    const std::int64_t wake = clock_->nowNs();
+    const double t_loop = loopTime(wake);
+
+    // Requests from outside.
+    if (options_.interrupt && options_.interrupt->load())
+      abort = AbortReason{AbortReason::Kind::Interrupted, "interrupted (SIGINT or stop request)"};
+    else if (handle_.abortRequested())
+      abort = AbortReason{AbortReason::Kind::Requested, "abort requested: " + handle_.abortReason()};
+
+    // Feedback.
+    if (!abort) {
+      try {
+        if (controller_.readState(state) && state.sequence != last_state_sequence) {
+          last_state_sequence = state.sequence;
+          last_state_ns = wake;
+          ++result.states_received;
+          if (log) log->logState(t_loop, state);
+          abort = safety.checkState(state);
+        }
+      } catch (const std::exception& e) {
+        abort = AbortReason{AbortReason::Kind::ControllerError, std::string("reading the robot state failed: ") + e.what()};
+      }
+    }
+    if (!abort) abort = safety.checkFeedbackAge((wake - last_state_ns) * 1e-9);
+    if (!abort) abort = safety.checkMissedDeadlines(consecutive_missed);
+    const double tracking_now = (commanded_q - state.q).cwiseAbs().maxCoeff();
+    if (!abort) abort = safety.checkTracking(commanded_q, state.q);
+    if (abort) break;
+    if (played >= ramp_time) {  // tracking figures: streaming and final hold
+      const Eigen::VectorXd e = commanded_q - state.q;
+      err_sq_sum += e.cwiseAbs2();
+      err_max = err_max.cwiseMax(e.cwiseAbs());
+      ++tracked_cycles;
+    }
+    if (played >= run_end) break;  // completed
+
+    // The desired sample.
+    const bool paused = handle_.paused();
+    const char* phase = paused ? "paused" : played < ramp_time ? "ramp" : played < stream_end ? "stream" : "hold";
+    if (played < ramp_time) {
+      const double s = played / ramp_time;  // paused during the ramp: stays where it is
+      for (int j = 0; j < n; ++j) {
+        const int c = map.column[j];
+        const Eigen::Vector3d p = quinticHermite(s, q_start[j], 0, 0, first.q[c], ramp_time * first.v[c],
+                                                 ramp_time * ramp_time * first.a[c]);
+        q_des[j] = p[0];
+        v_des[j] = paused ? 0.0 : p[1] / ramp_time;
+        a_des[j] = paused ? 0.0 : p[2] / (ramp_time * ramp_time);
+        e_des[j] = first.effort[c];
+      }
+      sample = first;  // other trajectory joints (for dynamics) at their first value
+      for (int j = 0; j < n; ++j) sample.q[map.column[j]] = q_des[j];
+    } else {
+      const double t_traj = std::min(played - ramp_time, interpolator.duration());
+      interpolator.sample(t_traj, sample);
+      for (int j = 0; j < n; ++j) {
+        const int c = map.column[j];
+        q_des[j] = sample.q[c];
+        v_des[j] = (paused || played >= stream_end) ? 0.0 : sample.v[c];
+        a_des[j] = (paused || played >= stream_end) ? 0.0 : sample.a[c];
+        e_des[j] = sample.effort[c];
+      }
+    }
+    // Feed-forward effort.
+    if (ff == Feedforward::InverseDynamics || ff == Feedforward::Gravity) {
+      for (std::size_t c = 0; c < map.traj_idx_q.size(); ++c) q_full[map.traj_idx_q[c]] = sample.q[c];
+      v_full.setZero();
+      a_full.setZero();
+      for (int j = 0; j < n; ++j) {
+        v_full[map.idx_v[j]] = v_des[j];
+        a_full[map.idx_v[j]] = a_des[j];
+      }
+      const VecX<double>& tau = ff == Feedforward::Gravity ? computeGeneralizedGravity(model_, data, q_full)
+                                                           : rnea(model_, data, q_full, v_full, a_full);
+      for (int j = 0; j < n; ++j) e_des[j] = tau[map.idx_v[j]];
+    } else if (ff == Feedforward::None) {
+      e_des.setZero();
+    }
+
+    command.sequence = ++sequence;
+    command.time = t_loop;
+    for (int j = 0; j < n; ++j) {
+      JointCommand& c = command.joints[j];
+      c.mode = kModeAll;
+      c.position = q_des[j];
+      c.velocity = v_des[j];
+      c.effort = e_des[j];
+      c.stiffness = stiffness[j];
+      c.damping = damping[j];
+    }
+    if ((abort = safety.checkCommand(command))) break;
+    try {
+      controller_.writeCommand(command);
+    } catch (const std::exception& e) {
+      abort = AbortReason{AbortReason::Kind::ControllerError, std::string("sending the command failed: ") + e.what()};
+      break;
+    }
+    ++result.commands_sent;
+    if (log) log->logCommand(t_loop, command);
+    commanded_q = q_des;
+    result.streamed = std::clamp(played - ramp_time, 0.0, interpolator.duration());
+
+    if (options_.on_progress && t_loop >= next_progress) {
+      next_progress = t_loop + options_.progress_interval;
+      ExecutorProgress p;
+      p.loop_time = t_loop;
+      p.streamed = result.streamed;
+      p.duration = interpolator.duration();
+      p.phase = phase;
+      p.tracking_error = tracking_now;
+      p.max_tracking_error = err_max.size() ? err_max.maxCoeff() : 0.0;
+      p.missed_deadlines = timing.report().missed_deadlines;
+      options_.on_progress(p);
+    }
+
+    // Next deadline; a cycle whose work ran past it skips to the first deadline still ahead.
+    const std::int64_t work_end = clock_->nowNs();
+    timing.addCycle(wake, deadline, work_end);
+    std::int64_t next = k + 1;
+    if (work_end > origin + next * period_ns) {
+      const std::int64_t first_ahead = (work_end - origin) / period_ns + 1;
+      const std::int64_t skipped = first_ahead - next;
+      consecutive_missed += static_cast<int>(skipped);
+      timing.addMissed(static_cast<std::uint64_t>(skipped), static_cast<std::uint64_t>(consecutive_missed));
+      next = first_ahead;
+    } else {
+      consecutive_missed = 0;
+    }
+    if (!paused) played += (next - k) * period;
+    k = next;
+  }
+
+  if (abort) {
+    result.status = ExecutorResult::Status::Aborted;
+    result.abort = *abort;
+    if (log) log->logEvent(loopTime(clock_->nowNs()), std::string("abort (") + toString(abort->kind) + "): " + abort->text);
+    // Safe hold: zero velocity with damping, gravity compensated, for safe_hold_duration.
+    const auto hold_cycles = static_cast<std::int64_t>(std::ceil(options_.safe_hold_duration / period));
+    const std::int64_t start = std::max(k + 1, (clock_->nowNs() - origin) / period_ns + 1);
+    for (std::int64_t i = 0; i < std::max<std::int64_t>(1, hold_cycles); ++i) {
+      clock_->sleepUntilNs(origin + (start + i) * period_ns);
+      try {
+        if (controller_.readState(state) && state.sequence != last_state_sequence) {
+          last_state_sequence = state.sequence;
+          ++result.states_received;
+          if (log) log->logState(loopTime(clock_->nowNs()), state);
+        }
+        CommandFrame hold = safety.safeHold(holdEffort(state));
+        hold.sequence = ++sequence;
+        hold.time = loopTime(clock_->nowNs());
+        hold.period = period;
+        for (int j = 0; j < n; ++j) hold.joints[j].position = state.q[j];
+        controller_.writeCommand(hold);
+        ++result.commands_sent;
+        if (log) log->logCommand(hold.time, hold);
+      } catch (const std::exception&) {
+        break;  // the link is gone: the robot side holds on its own command timeout
+      }
+    }
+  } else if (log) {
+    log->logEvent(loopTime(clock_->nowNs()), "completed");
+  }
+
+  result.timing = timing.report();
+  result.link = controller_.linkStatistics();
+  result.final_state = state;
+  if (tracked_cycles > 0) {
+    double sum = 0;
+    for (int j = 0; j < n; ++j) {
+      JointTracking t{names[j], err_max[j], std::sqrt(err_sq_sum[j] / tracked_cycles)};
+      result.tracking.push_back(t);
+      sum += err_sq_sum[j];
+    }
+    result.max_tracking_error = err_max.maxCoeff();
+    result.rms_tracking_error = std::sqrt(sum / (tracked_cycles * n));
+  }
+  return result;
+}
+
+}  // namespace marmot::executor

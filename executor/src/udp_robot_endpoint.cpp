@@ -1,0 +1,138 @@
+#include "marmot/executor/udp_robot_endpoint.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "marmot/executor/loop_clock.hpp"
+
+namespace marmot::executor {
+
+std::string UdpRobotStatistics::text() const {
+  std::ostringstream out;
+  out << cycles << " cycles; commands received " << commands_received << ", lost " << commands_lost << ", stale "
+      << commands_stale << "; heartbeats " << heartbeats_received << "; states sent " << states_sent
+      << "; holds after timeout " << hold_events << "; rejected " << rejects.total() << " (" << rejects.text() << ")"
+      << (holding ? "; holding" : "");
+  return out.str();
+}
+
+UdpRobotEndpoint::UdpRobotEndpoint(MujocoSimulation& simulation, UdpRobotEndpointOptions options)
+    : sim_(simulation),
+      options_(std::move(options)),
+      socket_((isLoopback(options_.bind_host) || options_.allow_remote)
+                  ? options_.bind_host
+                  : throw std::invalid_argument("robot-sim binds to " + options_.bind_host +
+                                                ", not a loopback address; pass the explicit option to allow it "
+                                                "(--allow-remote)"),
+              options_.port) {
+  if (!(options_.rate_hz > 0) || !(options_.command_timeout > 0))
+    throw std::invalid_argument("robot-sim rate and command timeout must be > 0");
+  buffer_.resize(protocol::kMaxPacketBytes + 64);
+  hold_command_ = sim_.holdCommand(sim_.q(), options_.hold_stiffness, options_.hold_damping);
+}
+
+UdpRobotStatistics UdpRobotEndpoint::statistics() const {
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  return stats_;
+}
+
+void UdpRobotEndpoint::handlePacket(std::span<const std::uint8_t> packet, const UdpEndpoint& from) {
+  protocol::Header header;
+  if (const auto e = protocol::decodeHeader(packet, header); e != protocol::DecodeError::None) {
+    stats_.rejects.add(e);
+    return;
+  }
+  if (header.type == protocol::MessageType::Heartbeat) {
+    if (header.joint_count != 0) {
+      stats_.rejects.add(protocol::DecodeError::WrongJointCount);
+      return;
+    }
+    ++stats_.heartbeats_received;
+    peer_ = from;
+    have_peer_ = true;
+    return;
+  }
+  if (header.type != protocol::MessageType::Command) {
+    stats_.rejects.add(protocol::DecodeError::UnknownType);
+    return;
+  }
+  CommandFrame command;
+  if (const auto e = protocol::decodeCommand(packet, sim_.joints(), header, command); e != protocol::DecodeError::None) {
+    stats_.rejects.add(e);
+    return;
+  }
+  peer_ = from;
+  have_peer_ = true;
+  if (have_command_ && command.sequence <= last_command_sequence_) {
+    ++stats_.commands_stale;  // reordered or duplicated: the newer command stays
+    return;
+  }
+  if (have_command_) stats_.commands_lost += command.sequence - last_command_sequence_ - 1;
+  ++stats_.commands_received;
+  last_command_sequence_ = command.sequence;
+  have_command_ = true;
+  command_ = std::move(command);
+  last_command_time_ = options_.real_time ? monotonicNowNs() * 1e-9 : sim_.time();
+  holding_ = false;
+}
+
+void UdpRobotEndpoint::cycle() {
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    UdpEndpoint from;
+    while (const auto size = socket_.receive(buffer_, &from)) {
+      if (*size > buffer_.size()) {
+        stats_.rejects.add(protocol::DecodeError::LengthMismatch);
+        continue;
+      }
+      handlePacket({buffer_.data(), *size}, from);
+    }
+    const double now = options_.real_time ? monotonicNowNs() * 1e-9 : sim_.time();
+    if (!holding_ && now - last_command_time_ > options_.command_timeout) {
+      holding_ = true;  // commands stopped: hold where the robot is now
+      ++stats_.hold_events;
+      stats_.last_hold_entry_time = sim_.time();
+      hold_command_ = sim_.holdCommand(sim_.q(), options_.hold_stiffness, options_.hold_damping);
+    }
+    stats_.holding = holding_;
+    ++stats_.cycles;
+  }
+  sim_.step(holding_ ? hold_command_ : command_.joints, 1.0 / options_.rate_hz);
+
+  if (!have_peer_) return;
+  protocol::Header header;
+  header.type = protocol::MessageType::State;
+  header.sequence = ++state_sequence_;
+  header.flags = (holding_ ? protocol::kFlagHolding : 0u) | (have_command_ ? 0u : protocol::kFlagNeverCommanded);
+  header.timestamp_ns = static_cast<std::uint64_t>(sim_.time() * 1e9);
+  protocol::StateMessage state;
+  const Eigen::VectorXd q = sim_.q(), v = sim_.v();
+  const Eigen::VectorXd& effort = sim_.appliedEffort();
+  state.q.assign(q.data(), q.data() + q.size());
+  state.v.assign(v.data(), v.data() + v.size());
+  state.effort.assign(effort.data(), effort.data() + effort.size());
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  state.last_command_sequence = last_command_sequence_;
+  state.commands_received = static_cast<std::uint32_t>(stats_.commands_received);
+  state.commands_lost = static_cast<std::uint32_t>(stats_.commands_lost);
+  state.packets_rejected = static_cast<std::uint32_t>(stats_.rejects.total());
+  if (socket_.sendTo(protocol::encodeState(header, state), peer_)) ++stats_.states_sent;
+}
+
+void UdpRobotEndpoint::run(const std::atomic<bool>& stop, std::uint64_t max_cycles) {
+  MonotonicClock clock;
+  const auto period_ns = static_cast<std::int64_t>(1e9 / options_.rate_hz);
+  std::int64_t deadline = clock.nowNs();
+  for (std::uint64_t i = 0; !stop.load() && (max_cycles == 0 || i < max_cycles); ++i) {
+    if (options_.real_time) {
+      deadline += period_ns;
+      clock.sleepUntilNs(deadline);
+      // After a long stall, do not try to catch up cycle by cycle.
+      const std::int64_t now = clock.nowNs();
+      if (now - deadline > 10 * period_ns) deadline = now;
+    }
+    cycle();
+  }
+}
+
+}  // namespace marmot::executor

@@ -1,0 +1,12 @@
+# The executor: validation, interpolation, loop timing, safety aborts, MuJoCo backend (gravity
+# compensation, repeatability, weld), UDP protocol and link (loopback only). Bounded in time.
+find_package(ZLIB REQUIRED)  # zlib's crc32 as the oracle for ours
+
+add_library(marmot_executor_fixtures STATIC executor_fixtures.cpp)
+target_link_libraries(marmot_executor_fixtures PUBLIC marmot::executor marmot_test_support)
+target_compile_definitions(marmot_executor_fixtures PRIVATE
+  MARMOT_PLANAR_ARM_URDF="${PROJECT_SOURCE_DIR}/apps/examples/planar_arm.urdf")
+
+marmot_add_test(test_executor_trajectory SOURCES test_trajectory.cpp LIBS marmot_executor_fixtures)
+marmot_add_test(test_executor_loop SOURCES test_loop.cpp LIBS marmot_executor_fixtures)
+marmot_add_test(test_executor_safety SOURCES test_safety.cpp LIBS marmot_executor_fixtures)
