@@ -1,0 +1,209 @@
+#include "flat_nlp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "marmot/dynamics/autodiff.hpp"
+
+namespace marmot::solvers::detail {
+
+using ocp::TermKind;
+
+FlatNlp::FlatNlp(const ocp::Transcription& nlp, Point reference) : nlp_(nlp), reference_(std::move(reference)) {
+  if (reference_.size() != nlp.blocks().size())
+    throw std::invalid_argument("FlatNlp: the reference point has " + std::to_string(reference_.size()) +
+                                " blocks, the transcription " + std::to_string(nlp.blocks().size()));
+  n_ = nlp.tangentSize();
+  m_ = nlp.rows(TermKind::Constraint);
+  row_lower_.resize(m_);
+  row_upper_.resize(m_);
+  const auto& instances = nlp.instances();
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    const auto& inst = instances[i];
+    const ocp::Term& term = nlp.termOf(inst);
+    if (term.kind != TermKind::Constraint) {
+      objective_instances_.push_back(static_cast<int>(i));
+      continue;
+    }
+    row_lower_.segment(inst.row, inst.m) = term.lower;
+    row_upper_.segment(inst.row, inst.m) = term.upper;
+    ConstraintLayout layout;
+    layout.instance = static_cast<int>(i);
+    layout.first_entry = static_cast<int>(jac_rows_.size());
+    for (int b : inst.blocks) {
+      if (b < 0) {
+        layout.arg_to_slot.push_back(-1);
+        continue;
+      }
+      auto it = std::find(layout.blocks.begin(), layout.blocks.end(), b);
+      if (it == layout.blocks.end()) it = layout.blocks.insert(layout.blocks.end(), b);
+      layout.arg_to_slot.push_back(static_cast<int>(it - layout.blocks.begin()));
+    }
+    for (int b : layout.blocks) {
+      const auto& block = nlp.blocks()[b];
+      for (int r = 0; r < inst.m; ++r)
+        for (int c = 0; c < block.ndx; ++c) {
+          jac_rows_.push_back(inst.row + r);
+          jac_cols_.push_back(block.tangent_offset + c);
+        }
+    }
+    constraint_layout_.push_back(std::move(layout));
+  }
+  chain_.resize(nlp.blocks().size());
+  computeBounds();
+}
+
+void FlatNlp::computeBounds() {
+  const double inf = std::numeric_limits<double>::infinity();
+  z_lower_ = VecX<double>::Constant(n_, -inf);
+  z_upper_ = VecX<double>::Constant(n_, inf);
+  const auto& blocks = nlp_.blocks();
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const auto& b = blocks[i];
+    for (int c = 0; c < b.nx; ++c) {
+      const int j = b.linear[c];
+      if (j < 0) continue;
+      z_lower_[b.tangent_offset + j] = b.lower[c] - reference_[i][c];
+      z_upper_[b.tangent_offset + j] = b.upper[c] - reference_[i][c];
+    }
+  }
+}
+
+void FlatNlp::recentre(const VecX<double>& z) {
+  if (z.size() != n_)
+    throw std::invalid_argument("FlatNlp::recentre: z has size " + std::to_string(z.size()) + ", expected " +
+                                std::to_string(n_));
+  reference_ = point(z.data());
+  have_point_ = false;
+  computeBounds();
+}
+
+FlatNlp::Point FlatNlp::point(const double* z) const {
+  return nlp_.integrate(reference_, Eigen::Map<const VecX<double>>(z, n_));
+}
+
+void FlatNlp::setPoint(const double* z) {
+  const Eigen::Map<const VecX<double>> zm(z, n_);
+  if (have_point_ && zm == z_) return;
+  z_ = zm;
+  x_ = point(z);
+  const auto& blocks = nlp_.blocks();
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const auto& b = blocks[i];
+    const auto zb = z_.segment(b.tangent_offset, b.ndx);
+    if (b.euclidean || zb.isZero(0.0)) {
+      chain_[i].resize(0, 0);  // identity
+      continue;
+    }
+    // M = d/dw [ (x̄ ⊕ (z_b + w)) ⊖ x(z) ] at w = 0.
+    const VecX<Jet> xbar = reference_[i].cast<Jet>();
+    const VecX<Jet> xz = x_[i].cast<Jet>();
+    const VecX<Jet> zj = zb.cast<Jet>();
+    chain_[i] = jetJacobian(
+        [&](const VecX<Jet>& w, VecX<Jet>& out) {
+          const VecX<Jet> moved = zj + w;
+          out = b.space->difference(xz, b.space->integrate(xbar, moved));
+        },
+        VecX<double>::Zero(b.ndx), b.ndx);
+  }
+  have_point_ = true;
+}
+
+void FlatNlp::evaluateInZ(const ocp::Transcription::Instance& inst, VecX<double>& value,
+                          std::vector<MatX<double>>& jac) const {
+  nlp_.evaluate(inst, x_, value, &jac);
+  for (std::size_t a = 0; a < inst.blocks.size(); ++a) {
+    const int b = inst.blocks[a];
+    if (b >= 0 && chain_[b].size() > 0) jac[a] = jac[a] * chain_[b];
+  }
+}
+
+double FlatNlp::objective(const double* z, double* grad) {
+  setPoint(z);
+  ++counts_.objective;
+  double f = 0.0;
+  VecX<double> r;
+  std::vector<MatX<double>> jac;
+  Eigen::Map<VecX<double>> g(grad, grad ? n_ : 0);
+  if (grad) {
+    ++counts_.gradient;
+    g.setZero();
+  }
+  for (int i : objective_instances_) {
+    const auto& inst = nlp_.instances()[i];
+    const ocp::Term& term = nlp_.termOf(inst);
+    if (!grad) {
+      nlp_.evaluate(inst, x_, r, nullptr);
+      f += nlp_.instanceCost(inst, r);
+      continue;
+    }
+    evaluateInZ(inst, r, jac);
+    f += nlp_.instanceCost(inst, r);
+    // residual: d(w |r|²) = 2 w Jᵀ r; cost: d r = Jᵀ (one row)
+    const VecX<double> seed = term.kind == TermKind::Residual ? VecX<double>(2.0 * term.weight * r)
+                                                               : VecX<double>::Ones(1);
+    for (std::size_t a = 0; a < inst.blocks.size(); ++a) {
+      const int b = inst.blocks[a];
+      if (b < 0) continue;
+      const auto& block = nlp_.blocks()[b];
+      g.segment(block.tangent_offset, block.ndx) += jac[a].transpose() * seed;
+    }
+  }
+  return f;
+}
+
+void FlatNlp::constraints(const double* z, double* c) {
+  setPoint(z);
+  ++counts_.constraints;
+  VecX<double> g;
+  for (const auto& layout : constraint_layout_) {
+    const auto& inst = nlp_.instances()[layout.instance];
+    nlp_.evaluate(inst, x_, g, nullptr);
+    std::copy(g.data(), g.data() + inst.m, c + inst.row);
+  }
+}
+
+void FlatNlp::jacobianValues(const double* z, double* values, double* c) {
+  setPoint(z);
+  ++counts_.jacobian;
+  if (c) ++counts_.constraints;
+  VecX<double> g;
+  std::vector<MatX<double>> jac;
+  std::vector<MatX<double>> merged;
+  for (const auto& layout : constraint_layout_) {
+    const auto& inst = nlp_.instances()[layout.instance];
+    evaluateInZ(inst, g, jac);
+    if (c) std::copy(g.data(), g.data() + inst.m, c + inst.row);
+    merged.assign(layout.blocks.size(), MatX<double>());
+    for (std::size_t s = 0; s < layout.blocks.size(); ++s)
+      merged[s].setZero(inst.m, nlp_.blocks()[layout.blocks[s]].ndx);
+    for (std::size_t a = 0; a < inst.blocks.size(); ++a)
+      if (layout.arg_to_slot[a] >= 0) merged[layout.arg_to_slot[a]] += jac[a];
+    int e = layout.first_entry;
+    for (const MatX<double>& J : merged)
+      for (int r = 0; r < J.rows(); ++r)
+        for (int col = 0; col < J.cols(); ++col) values[e++] = J(r, col);
+  }
+}
+
+void FlatNlp::denseJacobian(const double* z, double* jac, double* c) {
+  std::vector<double> values(jac_rows_.size());
+  jacobianValues(z, values.data(), c);
+  std::fill(jac, jac + static_cast<std::size_t>(m_) * n_, 0.0);
+  for (std::size_t e = 0; e < values.size(); ++e)
+    jac[static_cast<std::size_t>(jac_rows_[e]) * n_ + jac_cols_[e]] = values[e];
+}
+
+double FlatNlp::violation(const double* z) {
+  std::vector<double> c(m_);
+  if (m_ > 0) constraints(z, c.data());
+  double v = 0.0;
+  for (int r = 0; r < m_; ++r) v = std::max({v, row_lower_[r] - c[r], c[r] - row_upper_[r]});
+  for (int j = 0; j < n_; ++j) v = std::max({v, z_lower_[j] - z[j], z[j] - z_upper_[j]});
+  return v;
+}
+
+}  // namespace marmot::solvers::detail

@@ -1,0 +1,121 @@
+// Ipopt backend (3.11, MUMPS): interior point on the flat view of the transcription, sparse
+// constraint Jacobian, limited-memory Hessian approximation.
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "flat_nlp.hpp"
+#include "ipopt_problem.hpp"
+#include "marmot/solvers/backends.hpp"
+
+namespace marmot::solvers {
+namespace {
+
+struct StatusMapping {
+  Status status;
+  const char* text;
+};
+
+StatusMapping mapStatus(Ipopt::ApplicationReturnStatus s) {
+  using namespace Ipopt;
+  switch (s) {
+    case Solve_Succeeded: return {Status::Converged, "optimal solution found (tol)"};
+    case Solved_To_Acceptable_Level:
+      return {Status::Converged, "solved to the acceptable level (acceptable_tol), not to tol"};
+    case Infeasible_Problem_Detected:
+      return {Status::Infeasible, "converged to a point of local infeasibility: the problem may be infeasible"};
+    case Search_Direction_Becomes_Too_Small:
+      return {Status::NumericalFailure, "search direction becomes too small"};
+    case Diverging_Iterates: return {Status::NumericalFailure, "iterates diverging"};
+    case User_Requested_Stop: return {Status::NotConverged, "stopped by the intermediate callback"};
+    case Feasible_Point_Found: return {Status::NotConverged, "feasible point found (square problem)"};
+    case Maximum_Iterations_Exceeded: return {Status::IterationLimit, "maximum number of iterations exceeded"};
+    case Restoration_Failed:
+      return {Status::NotConverged, "restoration phase failed (often: the constraints cannot be met from here)"};
+    case Error_In_Step_Computation: return {Status::NumericalFailure, "error in step computation"};
+    case Maximum_CpuTime_Exceeded: return {Status::TimeLimit, "maximum CPU time exceeded"};
+    case Not_Enough_Degrees_Of_Freedom:
+      return {Status::InvalidProblem, "not enough degrees of freedom (more equalities than unknowns)"};
+    case Invalid_Problem_Definition: return {Status::InvalidProblem, "invalid problem definition"};
+    case Invalid_Option: return {Status::InvalidProblem, "invalid option"};
+    case Invalid_Number_Detected: return {Status::NumericalFailure, "invalid number (NaN/Inf) in a function or derivative"};
+    case Unrecoverable_Exception: return {Status::NumericalFailure, "unrecoverable exception inside Ipopt"};
+    case NonIpopt_Exception_Thrown: return {Status::NumericalFailure, "an exception was thrown by a callback"};
+    case Insufficient_Memory: return {Status::NumericalFailure, "insufficient memory"};
+    case Internal_Error: return {Status::NumericalFailure, "internal error"};
+  }
+  return {Status::NumericalFailure, "unknown Ipopt return status"};
+}
+
+void setOption(Ipopt::IpoptApplication& app, const std::string& name, double value) {
+  if (!app.Options()->SetNumericValue(name, value))
+    throw std::logic_error("Ipopt rejected option " + name + " = " + std::to_string(value));
+}
+void setOption(Ipopt::IpoptApplication& app, const std::string& name, int value) {
+  if (!app.Options()->SetIntegerValue(name, value))
+    throw std::logic_error("Ipopt rejected option " + name + " = " + std::to_string(value));
+}
+void setOption(Ipopt::IpoptApplication& app, const std::string& name, const std::string& value) {
+  if (!app.Options()->SetStringValue(name, value)) throw std::logic_error("Ipopt rejected option " + name + " = " + value);
+}
+
+class IpoptSolver final : public Solver {
+ public:
+  std::string name() const override { return "ipopt"; }
+
+ protected:
+  Result doSolve(const ocp::Transcription& nlp, ocp::Transcription::Point& x, const Options& options) override {
+    detail::FlatNlp flat(nlp, x);
+    if (flat.numVariables() == 0) throw std::invalid_argument("Ipopt: the problem has no decision variables");
+
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    setOption(*app, "print_level", options.verbosity >= 2 ? 5 : 0);
+    setOption(*app, "sb", std::string("yes"));  // no banner
+    setOption(*app, "hessian_approximation", std::string("limited-memory"));
+    setOption(*app, "tol", options.optimality_tolerance);
+    setOption(*app, "constr_viol_tol", options.constraint_tolerance);
+    // "Acceptable" must not mean less feasible than asked for.
+    setOption(*app, "acceptable_constr_viol_tol", options.constraint_tolerance);
+    // Ipopt relaxes every bound by 1e-8 relative by default, which lands the answer outside the
+    // bounds (and row bounds) by up to that much: keep them exact.
+    setOption(*app, "bound_relax_factor", 0.0);
+    setOption(*app, "max_iter", options.max_iterations);
+    setOption(*app, "max_cpu_time", options.max_time_s);  // 3.11 has no max_wall_time: see intermediate_callback
+    if (app->Initialize("") != Ipopt::Solve_Succeeded)  // "": do not read an ipopt.opt lying around
+      throw std::logic_error("Ipopt: initialisation failed");
+
+    Ipopt::SmartPtr<detail::IpoptProblem> problem = new detail::IpoptProblem(flat, options);
+    const Ipopt::ApplicationReturnStatus code = app->OptimizeTNLP(problem);
+
+    Result result;
+    StatusMapping mapped = mapStatus(code);
+    if (code == Ipopt::User_Requested_Stop && problem->stoppedForTime())
+      mapped = {Status::TimeLimit, "stopped at max_time_s (wall clock)"};
+    result.status = mapped.status;
+    result.message = std::string("Ipopt: ") + mapped.text;
+    if (!problem->evaluationError().empty())
+      result.message += "; an evaluation failed at a trial point (step shortened): " + problem->evaluationError();
+    if (problem->restorationSeen()) result.message += "; the restoration phase was entered";
+
+    const std::vector<double>& z = problem->solution();
+    if (!z.empty()) x = flat.point(z.data());
+    // Statistics() is null after some failures (FACTS.md): the callback count is always there.
+    Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
+    result.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : problem->iterations();
+    result.log = std::move(problem->log());
+    const auto& counts = flat.counts();
+    result.message += "; " + std::to_string(counts.objective) + " objective, " + std::to_string(counts.gradient) +
+                      " gradient, " + std::to_string(counts.constraints) + " constraint and " +
+                      std::to_string(counts.jacobian) + " Jacobian evaluations";
+    return result;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> makeIpoptSolver() { return std::make_unique<IpoptSolver>(); }
+
+}  // namespace marmot::solvers

@@ -1,0 +1,353 @@
+// NLopt backend: the flat view of the transcription (flat_nlp.hpp) handed to one of NLopt's local
+// constrained algorithms with vector constraints and a dense Jacobian.
+//
+// NLopt has no iteration callback, so an "iteration" here is an objective evaluation that asks for
+// a gradient (for COBYLA, which never does, every objective evaluation). Options::max_iterations
+// caps that count (a forced stop reported as IterationLimit); NLopt's own maxeval is a looser
+// safety net on all evaluations.
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "flat_nlp.hpp"
+#include "marmot/solvers/backends.hpp"
+
+namespace marmot::solvers {
+namespace {
+
+struct AlgorithmChoice {
+  const char* name;
+  nlopt::algorithm algorithm;
+  nlopt::algorithm local;  // subsidiary optimiser of AUGLAG, else NUM_ALGORITHMS
+  bool uses_gradient;
+  // MMA and CCSAQ take inequalities only. An equality as two opposite inequalities leaves them
+  // no interior and they stall (seen on HS071: 17.445 instead of 17.014), so a problem with
+  // equalities runs them inside AUGLAG_EQ: equalities penalised, inequalities kept.
+  bool has_equalities;
+};
+
+const AlgorithmChoice kAlgorithms[] = {
+    {"slsqp", nlopt::LD_SLSQP, nlopt::NUM_ALGORITHMS, true, true},
+    {"auglag-lbfgs", nlopt::AUGLAG, nlopt::LD_LBFGS, true, true},
+    {"auglag-slsqp", nlopt::AUGLAG, nlopt::LD_SLSQP, true, true},
+    {"mma", nlopt::LD_MMA, nlopt::NUM_ALGORITHMS, true, false},
+    {"ccsaq", nlopt::LD_CCSAQ, nlopt::NUM_ALGORITHMS, true, false},
+    {"cobyla", nlopt::LN_COBYLA, nlopt::NUM_ALGORITHMS, false, true},
+};
+
+const AlgorithmChoice& findAlgorithm(const std::string& name) {
+  for (const auto& a : kAlgorithms)
+    if (name == a.name) return a;
+  std::string known;
+  for (const auto& a : kAlgorithms) known += (known.empty() ? "" : ", ") + std::string(a.name);
+  throw std::invalid_argument("NLopt: unknown algorithm '" + name + "' (known: " + known + ")");
+}
+
+/// One scalar constraint handed to NLopt: sign * (c[row] - bound) (<= 0 or == 0).
+struct Row {
+  int row;
+  double sign;
+  double bound;
+};
+
+enum class StopReason { None, IterationLimit, TimeLimit, EvaluationError };
+
+/// Everything the C callbacks need.
+struct Context {
+  Context(detail::FlatNlp& f, const Options& o, const AlgorithmChoice& a) : flat(f), options(o), algorithm(a) {}
+  detail::FlatNlp& flat;
+  const Options& options;
+  const AlgorithmChoice& algorithm;
+  nlopt::opt* opt = nullptr;
+  std::chrono::steady_clock::time_point start;
+  std::vector<Row> equalities, inequalities;
+
+  // c and its dense Jacobian at the last z (both constraint callbacks use them).
+  VecX<double> cached_z;
+  bool have_c = false, have_jac = false;
+  std::vector<double> c, jac;
+
+  int iterations = 0;
+  VecX<double> last_logged_z;
+  std::vector<IterationRecord> log;
+  StopReason stop = StopReason::None;
+  std::string error;
+
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+
+  void update(const double* z, bool need_jac) {
+    const Eigen::Map<const VecX<double>> zm(z, flat.numVariables());
+    if (!(have_c && zm == cached_z)) {
+      cached_z = zm;
+      have_c = have_jac = false;
+    }
+    if (need_jac && !have_jac) {
+      jac.resize(static_cast<std::size_t>(flat.numConstraints()) * flat.numVariables());
+      c.resize(flat.numConstraints());
+      flat.denseJacobian(z, jac.data(), c.data());
+      have_c = have_jac = true;
+    } else if (!have_c) {
+      c.resize(flat.numConstraints());
+      if (!c.empty()) flat.constraints(z, c.data());
+      have_c = true;
+    }
+  }
+
+  double violationAt(const double* z) {
+    update(z, false);
+    double v = 0.0;
+    for (int r = 0; r < flat.numConstraints(); ++r)
+      v = std::max({v, flat.rowLower()[r] - c[r], c[r] - flat.rowUpper()[r]});
+    for (int j = 0; j < flat.numVariables(); ++j)
+      v = std::max({v, flat.variableLower()[j] - z[j], z[j] - flat.variableUpper()[j]});
+    return v;
+  }
+
+  void fail(const std::exception& e) {
+    if (stop == StopReason::None) {
+      stop = StopReason::EvaluationError;
+      error = e.what();
+    }
+    opt->force_stop();
+  }
+};
+
+double objectiveCallback(unsigned n, const double* z, double* grad, void* data) {
+  auto& ctx = *static_cast<Context*>(data);
+  try {
+    const double f = ctx.flat.objective(z, grad);
+    if (grad != nullptr || !ctx.algorithm.uses_gradient) {
+      IterationRecord rec;
+      rec.iteration = ctx.iterations++;
+      rec.cost = f;
+      rec.violation = ctx.violationAt(z);
+      const Eigen::Map<const VecX<double>> zm(z, n);
+      rec.step = ctx.last_logged_z.size() == zm.size() ? (zm - ctx.last_logged_z).norm() : 0.0;
+      ctx.last_logged_z = zm;
+      rec.time_s = ctx.elapsed();
+      ctx.log.push_back(rec);
+      if (ctx.options.verbosity >= 1) printIteration(ctx.options.log ? *ctx.options.log : std::cout, rec);
+      if (ctx.iterations >= ctx.options.max_iterations) {
+        ctx.stop = StopReason::IterationLimit;
+        ctx.opt->force_stop();
+      } else if (rec.time_s > ctx.options.max_time_s) {
+        ctx.stop = StopReason::TimeLimit;
+        ctx.opt->force_stop();
+      }
+    }
+    return f;
+  } catch (const std::exception& e) {
+    ctx.fail(e);
+    return HUGE_VAL;
+  }
+}
+
+template <bool kEquality>
+void constraintCallback(unsigned m, double* result, unsigned n, const double* z, double* grad, void* data) {
+  auto& ctx = *static_cast<Context*>(data);
+  const std::vector<Row>& rows = kEquality ? ctx.equalities : ctx.inequalities;
+  try {
+    ctx.update(z, grad != nullptr);
+    for (unsigned i = 0; i < m; ++i) {
+      const Row& r = rows[i];
+      result[i] = r.sign * (ctx.c[r.row] - r.bound);
+      if (grad)
+        for (unsigned j = 0; j < n; ++j) grad[i * n + j] = r.sign * ctx.jac[static_cast<std::size_t>(r.row) * n + j];
+    }
+  } catch (const std::exception& e) {
+    ctx.fail(e);
+    std::fill(result, result + m, HUGE_VAL);
+  }
+}
+
+const char* describe(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "objective stop value reached";
+    case nlopt::FTOL_REACHED: return "relative cost change below cost_tolerance (ftol_rel)";
+    case nlopt::XTOL_REACHED: return "relative step below step_tolerance (xtol_rel)";
+    case nlopt::MAXEVAL_REACHED: return "maximum number of evaluations reached";
+    case nlopt::MAXTIME_REACHED: return "time limit reached";
+    case nlopt::FAILURE: return "generic failure";
+    case nlopt::INVALID_ARGS: return "invalid arguments";
+    case nlopt::OUT_OF_MEMORY: return "out of memory";
+    case nlopt::ROUNDOFF_LIMITED: return "roundoff errors limited progress";
+    case nlopt::FORCED_STOP: return "forced stop";
+    default: return "unknown result";
+  }
+}
+
+void setTolerances(nlopt::opt& o, const Options& options) {
+  o.set_ftol_rel(options.cost_tolerance);
+  o.set_xtol_rel(options.step_tolerance);
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+class NloptSolver final : public Solver {
+ public:
+  explicit NloptSolver(const AlgorithmChoice& a) : algorithm_(a) {}
+  std::string name() const override { return std::string("nlopt-") + algorithm_.name; }
+
+ protected:
+  Result doSolve(const ocp::Transcription& nlp, ocp::Transcription::Point& x, const Options& options) override {
+    const AlgorithmChoice& alg = options.algorithm.empty() ? algorithm_ : findAlgorithm(options.algorithm);
+    detail::FlatNlp flat(nlp, x);
+    const int n = flat.numVariables();
+    Result result;
+    if (n == 0) throw std::invalid_argument("NLopt: the problem has no decision variables");
+
+    bool has_equality_rows = false;
+    for (int r = 0; r < flat.numConstraints(); ++r) has_equality_rows = has_equality_rows || flat.isEquality(r);
+    // MMA/CCSAQ with equalities: inside AUGLAG_EQ (see AlgorithmChoice).
+    const bool wrap_in_auglag_eq = has_equality_rows && !alg.has_equalities;
+    nlopt::opt opt(wrap_in_auglag_eq ? nlopt::AUGLAG_EQ : alg.algorithm, static_cast<unsigned>(n));
+    Context ctx(flat, options, alg);
+    ctx.opt = &opt;
+    ctx.start = std::chrono::steady_clock::now();
+
+    // Rows: equalities where lower == upper, else one inequality per finite side.
+    for (int r = 0; r < flat.numConstraints(); ++r) {
+      const double lo = flat.rowLower()[r], hi = flat.rowUpper()[r];
+      if (flat.isEquality(r)) {
+        ctx.equalities.push_back({r, 1.0, lo});
+        continue;
+      }
+      if (std::isfinite(hi)) ctx.inequalities.push_back({r, 1.0, hi});
+      if (std::isfinite(lo)) ctx.inequalities.push_back({r, -1.0, lo});
+    }
+
+    std::vector<double> lb(flat.variableLower().data(), flat.variableLower().data() + n);
+    std::vector<double> ub(flat.variableUpper().data(), flat.variableUpper().data() + n);
+    opt.set_lower_bounds(lb);
+    opt.set_upper_bounds(ub);
+    opt.set_min_objective(objectiveCallback, &ctx);
+    if (!ctx.equalities.empty())
+      opt.add_equality_mconstraint(constraintCallback<true>, &ctx,
+                                   std::vector<double>(ctx.equalities.size(), options.constraint_tolerance));
+    if (!ctx.inequalities.empty())
+      opt.add_inequality_mconstraint(constraintCallback<false>, &ctx,
+                                     std::vector<double>(ctx.inequalities.size(), options.constraint_tolerance));
+    setTolerances(opt, options);
+    // Iterations are capped in the objective callback; maxeval bounds evaluations without a
+    // gradient (line searches, inner CCSA loops), which for COBYLA are the iterations.
+    const int evaluations = alg.uses_gradient ? 20 * options.max_iterations + 100 : options.max_iterations;
+    opt.set_maxeval(std::max(evaluations, 1));
+    opt.set_maxtime(options.max_time_s);
+    const nlopt::algorithm local_algorithm = wrap_in_auglag_eq ? alg.algorithm : alg.local;
+    if (local_algorithm != nlopt::NUM_ALGORITHMS) {
+      nlopt::opt local(local_algorithm, static_cast<unsigned>(n));
+      setTolerances(local, options);
+      opt.set_local_optimizer(local);
+    }
+
+    std::vector<double> z(n, 0.0);
+    double f = 0.0;
+    nlopt::result code = nlopt::FAILURE;
+    std::string thrown;
+    try {
+      code = opt.optimize(z, f);
+    } catch (const nlopt::roundoff_limited&) {
+      code = nlopt::ROUNDOFF_LIMITED;
+    } catch (const nlopt::forced_stop&) {
+      code = nlopt::FORCED_STOP;
+    } catch (const std::invalid_argument& e) {
+      code = nlopt::INVALID_ARGS;
+      thrown = e.what();
+    } catch (const std::bad_alloc&) {
+      code = nlopt::OUT_OF_MEMORY;
+    } catch (const std::runtime_error& e) {
+      code = nlopt::FAILURE;
+      thrown = e.what();
+    }
+    if (!std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); })) {
+      // Keep the last point that was logged rather than a non-finite one.
+      if (ctx.last_logged_z.size() == n) std::copy(ctx.last_logged_z.data(), ctx.last_logged_z.data() + n, z.begin());
+      else std::fill(z.begin(), z.end(), 0.0);
+    }
+    x = flat.point(z.data());
+
+    double violation = 0.0;
+    try {
+      violation = ctx.violationAt(z.data());
+    } catch (const std::exception&) {
+      violation = HUGE_VAL;
+    }
+    const bool feasible = violation <= options.constraint_tolerance;
+    std::string reason = describe(code);
+    switch (code) {
+      case nlopt::SUCCESS:
+      case nlopt::STOPVAL_REACHED:
+      case nlopt::FTOL_REACHED:
+      case nlopt::XTOL_REACHED:
+        result.status = feasible ? Status::Converged : Status::NotConverged;
+        if (!feasible) reason += ", but at an infeasible point (violation " + number(violation) + ")";
+        break;
+      case nlopt::MAXEVAL_REACHED: result.status = Status::IterationLimit; break;
+      case nlopt::MAXTIME_REACHED: result.status = Status::TimeLimit; break;
+      case nlopt::ROUNDOFF_LIMITED:
+        result.status = Status::NumericalFailure;
+        reason += " (violation " + number(violation) + " at the returned point)";
+        break;
+      case nlopt::FORCED_STOP:
+        switch (ctx.stop) {
+          case StopReason::IterationLimit:
+            result.status = Status::IterationLimit;
+            reason = "stopped after max_iterations = " + std::to_string(options.max_iterations) + " iterations";
+            break;
+          case StopReason::TimeLimit:
+            result.status = Status::TimeLimit;
+            reason = "stopped at max_time_s = " + number(options.max_time_s) + " s";
+            break;
+          case StopReason::EvaluationError:
+            result.status = Status::NumericalFailure;
+            reason = "stopped: an evaluation failed: " + ctx.error;
+            break;
+          case StopReason::None: result.status = Status::NotConverged; break;
+        }
+        break;
+      case nlopt::INVALID_ARGS:
+        result.status = Status::InvalidProblem;
+        reason += ": " + thrown;
+        break;
+      case nlopt::FAILURE:
+        // SLSQP reports this e.g. for incompatible linearised constraints: not a proof of
+        // infeasibility, so NotConverged with the violation reached.
+        result.status = Status::NotConverged;
+        reason += (thrown.empty() ? "" : " (" + thrown + ")") + ", violation " + number(violation);
+        break;
+      default: result.status = Status::NumericalFailure; break;
+    }
+    const auto& counts = flat.counts();
+    result.iterations = ctx.iterations;
+    result.log = std::move(ctx.log);
+    result.message = "NLopt " + std::string(alg.name) + ": " + reason + "; " + std::to_string(counts.objective) +
+                     " objective evaluations (" + std::to_string(counts.gradient) + " with gradient), " +
+                     std::to_string(counts.jacobian) + " constraint Jacobians; an iteration is an objective " +
+                     (alg.uses_gradient ? "evaluation with gradient" : "evaluation") +
+                     " (NLopt has no iteration callback)";
+    if (wrap_in_auglag_eq) result.message += "; run inside AUGLAG_EQ (equalities as an augmented Lagrangian)";
+    return result;
+  }
+
+ private:
+  const AlgorithmChoice& algorithm_;
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> makeNloptSolver(const std::string& algorithm) {
+  return std::make_unique<NloptSolver>(findAlgorithm(algorithm.empty() ? "slsqp" : algorithm));
+}
+
+}  // namespace marmot::solvers

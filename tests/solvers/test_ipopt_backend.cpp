@@ -1,0 +1,141 @@
+// The Ipopt backend on problems with known answers: HS071, the rest-to-rest double integrator
+// against its exact discrete optimum, minimum time at N = 50 (T* = 2) and an infeasible variant,
+// bounds, warm starts, a free-flyer state on SE(3), the iteration log, limits.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "marmot/solvers/backends.hpp"
+#include "solvers/test_nlopt_ipopt_problems.hpp"
+
+namespace marmot::solvers {
+namespace {
+
+void report(const char* what, const Result& r) {
+  std::printf("[%s] %s: %s, cost %.10g, violation %.2e, %d iterations, %.3f s\n    %s\n", r.solver.c_str(), what,
+              toString(r.status), r.cost, r.max_violation, r.iterations, r.time_s, r.message.c_str());
+}
+
+Options tightOptions() {
+  Options o;
+  o.optimality_tolerance = 1e-9;
+  o.constraint_tolerance = 1e-8;
+  o.max_iterations = 1000;
+  o.max_time_s = 120;
+  return o;
+}
+
+TEST(IpoptBackend, Hs071ReachesTheKnownOptimum) {
+  const Result r = makeIpoptSolver()->solve(test::hs071(), tightOptions());
+  report("hs071", r);
+  ASSERT_EQ(r.status, Status::Converged) << r.message;
+  EXPECT_NEAR(r.cost, test::kHs071Optimum, 1e-6);
+  EXPECT_LE(r.max_violation, 1e-8);
+  const VecX<double>& x = r.solution["x"][0];
+  EXPECT_NEAR(x[1], 4.7429994, 1e-5);
+  EXPECT_NEAR(x[2], 3.8211503, 1e-5);
+  EXPECT_NEAR(x[3], 1.3794082, 1e-5);
+  for (int i = 0; i < 4; ++i) EXPECT_GE(x[i], 1.0);  // honor_original_bounds: never outside [1, 5]
+  EXPECT_EQ(r.solver, "ipopt");
+}
+
+TEST(IpoptBackend, DoubleIntegratorRestToRestMatchesTheExactDiscreteOptimum) {
+  for (int N : {20, 50}) {
+    const Result r = makeIpoptSolver()->solve(test::doubleIntegratorEnergy(N), tightOptions());
+    report(("rest-to-rest N=" + std::to_string(N)).c_str(), r);
+    ASSERT_EQ(r.status, Status::Converged) << r.message;
+    EXPECT_NEAR(r.cost, test::doubleIntegratorEnergyOptimum(N), 1e-6);
+    // Within 1e-2 of the continuous optimum 12 only from N = 35 on (12 N² / (N² − 1)).
+    if (N >= 35) EXPECT_NEAR(r.cost, 12.0, 1e-2);
+    EXPECT_LE(r.max_violation, 1e-6);
+  }
+}
+
+TEST(IpoptBackend, MinimumTimeDoubleIntegratorTakesTwoSeconds) {
+  const Result r = makeIpoptSolver()->solve(test::minimumTimeDoubleIntegrator(50), tightOptions());
+  report("minimum time N=50", r);
+  ASSERT_EQ(r.status, Status::Converged) << r.message;
+  EXPECT_NEAR(r.cost, 2.0, 1e-2);
+  EXPECT_LE(r.max_violation, 1e-6);
+  for (const auto& u : r.solution["u"]) EXPECT_LE(std::abs(u[0]), 1.0 + 1e-12);
+}
+
+TEST(IpoptBackend, InfeasibleMinimumTimeIsNotReportedConverged) {
+  Options o = tightOptions();
+  o.max_iterations = 500;
+  const Result r = makeIpoptSolver()->solve(test::minimumTimeDoubleIntegrator(50, 1.5), o);
+  report("infeasible minimum time (T <= 1.5)", r);
+  EXPECT_TRUE(r.status == Status::Infeasible || r.status == Status::NotConverged) << toString(r.status) << ": " << r.message;
+  EXPECT_GT(r.max_violation, 1e-3);
+  EXPECT_LE(r.solution["final_time"][0][0], 1.5 + 1e-12);
+}
+
+TEST(IpoptBackend, StateBoundsAreRespected) {
+  ocp::Problem p = test::doubleIntegratorEnergy(30);
+  p.setBounds(p.variableByName("x"), ocp::NodeSet::all(), Eigen::Vector2d(-test::kInf, -test::kInf),
+              Eigen::Vector2d(test::kInf, 1.2));
+  const Result r = makeIpoptSolver()->solve(p, tightOptions());
+  report("rest-to-rest, v <= 1.2", r);
+  ASSERT_EQ(r.status, Status::Converged) << r.message;
+  double vmax = 0.0;
+  for (const auto& x : r.solution["x"]) vmax = std::max(vmax, x[1]);
+  EXPECT_LE(vmax, 1.2 + 1e-12);
+  EXPECT_GT(vmax, 1.2 - 1e-6);
+  EXPECT_GT(r.cost, test::doubleIntegratorEnergyOptimum(30) + 0.1);
+}
+
+TEST(IpoptBackend, WarmStartFromAConvergedSolutionTakesFewerIterations) {
+  const ocp::Problem p = test::doubleIntegratorEnergy(50);
+  auto solver = makeIpoptSolver();
+  const Result cold = solver->solve(p, tightOptions());
+  ASSERT_EQ(cold.status, Status::Converged) << cold.message;
+  const Result warm = solver->solve(p, tightOptions(), &cold.solution);
+  report("rest-to-rest N=50, cold", cold);
+  report("rest-to-rest N=50, warm", warm);
+  ASSERT_EQ(warm.status, Status::Converged) << warm.message;
+  EXPECT_LT(warm.iterations, cold.iterations);
+  EXPECT_NEAR(warm.cost, cold.cost, 1e-6);
+}
+
+TEST(IpoptBackend, FreeFlyerStateConvergesWithUnitQuaternions) {
+  const auto space = test::freeBodySpace();
+  VecX<double> target;
+  const Result r = makeIpoptSolver()->solve(test::freeFlyerReorientation(10, space, &target), tightOptions());
+  report("free flyer N=10", r);
+  ASSERT_EQ(r.status, Status::Converged) << r.message;
+  EXPECT_LE(r.max_violation, 1e-8);
+  for (const auto& x : r.solution["x"]) EXPECT_NEAR(x.segment<4>(3).norm(), 1.0, 1e-12);
+  EXPECT_LT(space->difference(r.solution["x"].back(), target).cwiseAbs().maxCoeff(), 1e-7);
+}
+
+TEST(IpoptBackend, LogsOneRecordPerIterationAndLimitsIterations) {
+  std::ostringstream log;
+  Options o = tightOptions();
+  o.verbosity = 1;
+  o.log = &log;
+  const Result r = makeIpoptSolver()->solve(test::hs071(), o);
+  ASSERT_EQ(r.status, Status::Converged);
+  ASSERT_EQ(static_cast<int>(r.log.size()), r.iterations + 1);  // iteration 0 is the start
+  EXPECT_EQ(r.log.back().iteration, r.iterations);
+  EXPECT_NEAR(r.log.back().cost, r.cost, 1e-6);
+  EXPECT_LT(r.log.back().penalty, 1e-6);  // mu -> 0
+  for (std::size_t i = 1; i < r.log.size(); ++i) EXPECT_GE(r.log[i].time_s, r.log[i - 1].time_s);
+  EXPECT_NE(log.str().find(" iter "), std::string::npos);
+
+  o.verbosity = 0;
+  o.max_iterations = 3;
+  const Result limited = makeIpoptSolver()->solve(test::doubleIntegratorEnergy(20), o);
+  EXPECT_EQ(limited.status, Status::IterationLimit) << limited.message;
+  EXPECT_EQ(limited.iterations, 3);
+}
+
+TEST(IpoptBackend, WallClockLimitIsReportedAsTimeLimit) {
+  Options o = tightOptions();
+  o.max_time_s = 1e-6;  // passed at the first callback
+  const Result r = makeIpoptSolver()->solve(test::doubleIntegratorEnergy(20), o);
+  EXPECT_EQ(r.status, Status::TimeLimit) << r.message;
+}
+
+}  // namespace
+}  // namespace marmot::solvers

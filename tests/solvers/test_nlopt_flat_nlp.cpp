@@ -1,0 +1,137 @@
+// The flat view of a transcription shared by the NLopt and Ipopt backends (solvers/src/flat_nlp):
+// objective gradient and constraint Jacobian against central finite differences in z, away from
+// z = 0 on a free-flyer problem (so the chain through the manifold's retraction matters), the fixed
+// sparsity structure, bounds on z, and re-centring.
+#include <gtest/gtest.h>
+
+#include "flat_nlp.hpp"
+#include "solvers/test_nlopt_ipopt_problems.hpp"
+
+namespace marmot::solvers::detail {
+namespace {
+
+using test::kInf;
+
+/// A point off the guess on every block (random tangent steps, so quaternions are not identity).
+ocp::Transcription::Point scrambled(const ocp::Transcription& nlp, double scale) {
+  std::srand(7);
+  return nlp.integrate(nlp.initialPoint(), VecX<double>::Random(nlp.tangentSize()) * scale);
+}
+
+void expectDerivativesMatchFiniteDifferences(FlatNlp& flat, const VecX<double>& z, double tol) {
+  const int n = flat.numVariables(), m = flat.numConstraints();
+  VecX<double> grad(n);
+  const double f = flat.objective(z.data(), grad.data());
+  EXPECT_NEAR(f, flat.objective(z.data(), nullptr), 1e-12 * (1 + std::abs(f)));
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(m, n);
+  VecX<double> c(m), c_plain(m);
+  flat.denseJacobian(z.data(), J.data(), c.data());
+  flat.constraints(z.data(), c_plain.data());
+  EXPECT_LT((c - c_plain).cwiseAbs().maxCoeff(), 1e-14);
+
+  const double h = 1e-6;
+  double worst_grad = 0.0, worst_jac = 0.0;
+  for (int j = 0; j < n; ++j) {
+    VecX<double> zp = z, zm = z;
+    zp[j] += h;
+    zm[j] -= h;
+    const double dfd = (flat.objective(zp.data(), nullptr) - flat.objective(zm.data(), nullptr)) / (2 * h);
+    worst_grad = std::max(worst_grad, std::abs(dfd - grad[j]) / (1 + std::abs(dfd)));
+    VecX<double> cp(m), cm(m);
+    flat.constraints(zp.data(), cp.data());
+    flat.constraints(zm.data(), cm.data());
+    const VecX<double> col = (cp - cm) / (2 * h);
+    // Every entry outside the fixed structure is zero in J, so a missed entry shows up here too.
+    worst_jac = std::max(worst_jac, (col - J.col(j)).cwiseAbs().maxCoeff() / (1 + col.cwiseAbs().maxCoeff()));
+  }
+  EXPECT_LT(worst_grad, tol);
+  EXPECT_LT(worst_jac, tol);
+}
+
+TEST(FlatNlp, DoubleIntegratorDerivativesMatchFiniteDifferences) {
+  const ocp::Problem p = test::minimumTimeDoubleIntegrator(6);
+  const ocp::Transcription nlp(p);
+  FlatNlp flat(nlp, scrambled(nlp, 0.5));
+  EXPECT_EQ(flat.numVariables(), 7 * 2 + 6 + 1);
+  EXPECT_EQ(flat.numConstraints(), 6 * 2 + 2 + 2);
+  // Structure: a defect row sees x_k, u_k, x_{k+1} and T (2 + 1 + 2 + 1 columns); pins see 2.
+  EXPECT_EQ(flat.numJacobianEntries(), 6 * 2 * 6 + 2 * 2 * 2);
+  std::srand(3);
+  const VecX<double> z = VecX<double>::Random(flat.numVariables()) * 0.3;
+  expectDerivativesMatchFiniteDifferences(flat, z, 1e-7);
+}
+
+TEST(FlatNlp, FreeFlyerDerivativesMatchFiniteDifferencesAwayFromTheReference) {
+  const auto space = test::freeBodySpace();
+  ocp::Problem p = test::freeFlyerReorientation(3, space);
+  // A term naming the same block twice (x at node 0 as x and as x.atNode(0)) and a cost mixing
+  // the quaternion and the twist, so the chain matrix and the merging of duplicates are exercised.
+  const auto x = p.variableByName("x");
+  p.addConstraint("twice", ocp::NodeSet::initial(), {x, x.atNode(0)},
+                  ocp::makeTerm(2, [](const auto& in, auto r) {
+                    r[0] = in[0][3] * in[1][4] + in[0][0];
+                    r[1] = in[0][6] * in[1][7] - in[1][12];
+                  }),
+                  VecX<double>::Constant(2, -1.0), VecX<double>::Constant(2, 1.0));
+  p.addCost("quaternion_twist", ocp::NodeSet::all(), {x}, ocp::makeTerm(1, [](const auto& in, auto r) {
+              r[0] = in[0][3] * in[0][7] + in[0][5] * in[0][5] + in[0][1] * in[0][10];
+            }));
+  const ocp::Transcription nlp(p);
+  FlatNlp flat(nlp, scrambled(nlp, 0.4));
+  std::srand(11);
+  const VecX<double> z = VecX<double>::Random(flat.numVariables()) * 0.6;  // rotations of ~0.6 rad
+  expectDerivativesMatchFiniteDifferences(flat, z, 2e-6);
+  // x(z) keeps unit quaternions whatever z is.
+  const auto pt = flat.point(z.data());
+  for (const auto& b : nlp.blocks())
+    if (b.variable == x.index) EXPECT_NEAR(pt[&b - nlp.blocks().data()].segment<4>(3).norm(), 1.0, 1e-14);
+}
+
+TEST(FlatNlp, BoundsOnLinearCoordinatesMoveWithTheReference) {
+  const ocp::Problem p = test::minimumTimeDoubleIntegrator(4, 5.0);
+  const ocp::Transcription nlp(p);
+  ocp::Transcription::Point x = nlp.initialPoint();
+  const int u0 = nlp.blockOf(p.variableByName("u").index, 0);
+  const int T = nlp.blockOf(p.finalTime().index, 0);
+  x[u0][0] = 0.25;
+  FlatNlp flat(nlp, x);
+  const int ju = nlp.blocks()[u0].tangent_offset, jT = nlp.blocks()[T].tangent_offset;
+  EXPECT_DOUBLE_EQ(flat.variableLower()[ju], -1.25);
+  EXPECT_DOUBLE_EQ(flat.variableUpper()[ju], 0.75);
+  EXPECT_DOUBLE_EQ(flat.variableLower()[jT], 0.5 - x[T][0]);
+  EXPECT_DOUBLE_EQ(flat.variableUpper()[jT], 5.0 - x[T][0]);
+  EXPECT_EQ(flat.variableUpper()[0], kInf);  // states are unbounded here
+  // Re-centring: x̄ <- x(z), and the bounds follow.
+  VecX<double> z = VecX<double>::Zero(flat.numVariables());
+  z[ju] = 0.5;
+  flat.recentre(z);
+  EXPECT_DOUBLE_EQ(flat.reference()[u0][0], 0.75);
+  EXPECT_DOUBLE_EQ(flat.variableUpper()[ju], 0.25);
+  const VecX<double> zero = VecX<double>::Zero(flat.numVariables());
+  EXPECT_DOUBLE_EQ(flat.violation(zero.data()), nlp.maxViolation(flat.reference()));
+  // Rows: equalities for defects and pins (lower == upper == 0).
+  for (int r = 0; r < flat.numConstraints(); ++r) EXPECT_TRUE(flat.isEquality(r));
+}
+
+TEST(FlatNlp, Hs071HasOneSidedAndEqualityRows) {
+  const ocp::Problem p = test::hs071();
+  const ocp::Transcription nlp(p);
+  FlatNlp flat(nlp, nlp.initialPoint());
+  ASSERT_EQ(flat.numConstraints(), 2);
+  EXPECT_EQ(flat.rowLower()[0], 25.0);
+  EXPECT_EQ(flat.rowUpper()[0], kInf);
+  EXPECT_TRUE(flat.isEquality(1));
+  VecX<double> g(4);
+  const VecX<double> z = VecX<double>::Zero(4);
+  EXPECT_NEAR(flat.objective(z.data(), g.data()), 1 * 1 * (1 + 5 + 5) + 5, 1e-14);
+  // ∇f at (1,5,5,1) = (x3 (2 x0 + x1 + x2), x0 x3, x0 x3 + 1, x0 (x0 + x1 + x2)) = (12, 1, 2, 11)
+  EXPECT_LT((g - Eigen::Vector4d(12, 1, 2, 11)).norm(), 1e-13);
+  EXPECT_EQ(flat.counts().gradient, 1);
+}
+
+TEST(TestProblems, RestToRestOracleMatchesItsClosedForm) {
+  for (int N : {2, 20, 50}) EXPECT_NEAR(test::doubleIntegratorEnergyOptimum(N) * (N * N - 1.0) / (N * N), 12.0, 1e-11);
+}
+
+}  // namespace
+}  // namespace marmot::solvers::detail
