@@ -22,12 +22,14 @@ struct Data {
   std::vector<Motion<S>> c;     ///< velocity-product acceleration v × vJ, joint frame
   std::vector<Force<S>> f;      ///< body wrench transmitted by the joint, joint frame
   std::vector<Force<S>> fext;   ///< external wrench on the body, joint frame (scratch)
-  std::vector<Mat6<S>> Ia;      ///< articulated (ABA, joint frame) or composite (CRBA, world) inertia
-  std::vector<Force<S>> pa;     ///< articulated bias force, joint frame
-  std::vector<Vec6<S>> U;       ///< Ia S for 1-DoF joints
-  std::vector<S> Dinv;          ///< (S^T Ia S)^-1 for 1-DoF joints
-  std::vector<Vec6<S>> u;       ///< tau - S^T pa (first entry only for 1-DoF joints)
-  std::vector<Mat6<S>> Iinv;    ///< inverse articulated inertia of free-flyer joints
+  std::vector<Mat6<S>> Ia;      ///< articulated (ABA) or composite (CRBA) inertia, world frame
+  std::vector<Force<S>> pa;     ///< articulated bias force (ABA), world frame
+  std::vector<Vec6<S>> U;       ///< Ia S for 1-DoF joints (ABA, world)
+  std::vector<S> Dinv;          ///< (S^T Ia S)^-1 for 1-DoF joints (ABA)
+  std::vector<Vec6<S>> u;       ///< tau - S^T pa (ABA; first entry only for 1-DoF joints)
+  std::vector<Motion<S>> ov;    ///< joint twist, world frame (ABA)
+  std::vector<Motion<S>> oa;    ///< joint acceleration minus gravity, world frame (ABA)
+  std::vector<Motion<S>> oc;    ///< velocity-product acceleration, world frame (ABA)
   std::vector<S> subtree_mass;  ///< mass of the subtree rooted at each joint
   std::vector<Vec3<S>> subtree_mc;  ///< sum of m * com (world) over the subtree
 

@@ -17,6 +17,16 @@ inline double singularInertiaTolerance(const Model& model) {
 }
 }  // namespace detail
 
+// The articulated body algorithm with every quantity in the world frame (as in Pinocchio): the
+// articulated inertias of children add to their parent's without any change of frame, which is
+// the costly step of the classical local-frame form. For joint i with world motion subspace S
+// (oMi.act of its unit twist), world twist v_i and acceleration a_i (minus gravity):
+//   v_i = v_p + S qd,  c_i = v_i × (S qd),  a_i = a_p + c_i + S qdd
+//   Ia_i = I_i + sum_children (Ia_c - U_c U_c^T / D_c),  U = Ia S,  D = S^T U
+//   pa_i = v_i ×* (I_i v_i) - f_ext + sum_children (pa_c + Ia'_c c_c + U_c u_c / D_c),  u = tau - S^T pa
+//   qdd = (u - U^T (a_p + c_i)) / D
+// A free-flyer (S = the adjoint of oMi, invertible) transmits any wrench: its body satisfies
+// Ia a_i + pa = oMi.act(tau), and its parent sees the wrench oMi.act(tau) with no inertia.
 template <class S>
 const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v,
                    ConstVecRef<S> tau, std::span<const FrameWrench<S>> fext) {
@@ -27,22 +37,31 @@ const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVec
   const double tol = detail::singularInertiaTolerance(model);
   const int n = model.njoints();
 
-  // Pass 1, root to leaves: placements, twists, velocity-product accelerations, bias forces.
+  // Pass 1, root to leaves: placements, world twists, subspaces, bias forces.
+  data.ov[0] = Motion<S>::Zero();
   for (JointIndex i = 1; i < n; ++i) {
     const Joint& j = model.joints[i];
     const JointIndex p = j.parent;
     data.liMi[i] = detail::jointPlacement<S>(j, q);
     data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
-    const Motion<S> vJ = detail::jointTwist<S>(j, v);
-    data.v[i] = p > 0 ? data.liMi[i].actInv(data.v[p]) + vJ : vJ;
-    data.c[i] = data.v[i].cross(vJ);
-    const Inertia<S> I = model.bodies[i].template cast<S>();
-    data.Ia[i] = I.matrix();
-    data.pa[i] = data.v[i].crossForce(I * data.v[i]);
+    const SE3<S>& oMi = data.oMi[i];
+    Motion<S> ovJ;  // world twist of the joint itself, S qd
+    if (j.type == JointType::FreeFlyer) {
+      ovJ = oMi.act(detail::jointTwist<S>(j, v));
+    } else {
+      const Motion<S> oS = oMi.act(j.subspace().template cast<S>());
+      data.J.col(j.idx_v) = oS.toVector();
+      ovJ = oS * v[j.idx_v];
+    }
+    data.ov[i] = data.ov[p] + ovJ;
+    data.oc[i] = data.ov[i].cross(ovJ);
+    const Inertia<S> oI = model.bodies[i].template cast<S>().transformedBy(oMi);
+    data.Ia[i] = oI.matrix();
+    data.pa[i] = data.ov[i].crossForce(oI * data.ov[i]);
   }
   if (!fext.empty()) {
     detail::gatherExternalWrenches(model, data, fext, "aba");
-    for (JointIndex i = 1; i < n; ++i) data.pa[i] -= data.fext[i];
+    for (JointIndex i = 1; i < n; ++i) data.pa[i] -= data.oMi[i].act(data.fext[i]);
   }
 
   // Pass 2, leaves to root: articulated inertias and bias forces.
@@ -50,44 +69,42 @@ const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVec
     const Joint& j = model.joints[i];
     const JointIndex p = j.parent;
     if (j.type == JointType::FreeFlyer) {
-      Eigen::LLT<Mat6<S>> llt(data.Ia[i]);
-      if (llt.info() != Eigen::Success)
-        detail::throwSingularArticulatedInertia(model, i, detail::scalarValue(data.Ia[i].trace()));
-      data.Iinv[i] = llt.solve(Mat6<S>::Identity());
-      data.u[i] = tau.template segment<6>(j.idx_v) - data.pa[i].toVector();
-      // Ia - U D^-1 U^T vanishes; the parent sees pa + u.
-      if (p > 0) data.pa[p] += data.liMi[i].act(Force<S>::fromVector(data.pa[i].toVector() + data.u[i]));
+      const Force<S> transmitted = data.oMi[i].act(Force<S>::fromVector(tau.template segment<6>(j.idx_v)));
+      data.u[i] = transmitted.toVector();
+      if (p > 0) data.pa[p] += transmitted;
       continue;
     }
-    const Vec6<S> s = j.subspace().toVector().template cast<S>();
-    data.U[i] = data.Ia[i] * s;
-    const S D = s.dot(data.U[i]);
+    const Vec6<S> oS = data.J.col(j.idx_v);
+    data.U[i] = data.Ia[i] * oS;
+    const S D = oS.dot(data.U[i]);
     if (!(detail::scalarValue(D) > tol)) detail::throwSingularArticulatedInertia(model, i, detail::scalarValue(D));
     data.Dinv[i] = S(1) / D;
-    data.u[i][0] = tau[j.idx_v] - s.dot(data.pa[i].toVector());
+    data.u[i][0] = tau[j.idx_v] - oS.dot(data.pa[i].toVector());
     if (p > 0) {
-      const Mat6<S> Ia = data.Ia[i] - data.U[i] * (data.Dinv[i] * data.U[i].transpose());
-      const Force<S> pa = data.pa[i] + Force<S>::fromVector(Ia * data.c[i].toVector() +
-                                                            data.U[i] * (data.u[i][0] * data.Dinv[i]));
-      data.Ia[p] += transformInertiaMatrix(data.liMi[i], Ia);
-      data.pa[p] += data.liMi[i].act(pa);
+      const Vec6<S> UDinv = data.U[i] * data.Dinv[i];
+      Mat6<S>& Ia = data.Ia[i];
+      Ia.noalias() -= UDinv * data.U[i].transpose();
+      data.Ia[p] += Ia;
+      data.pa[p] += Force<S>::fromVector(Ia * data.oc[i].toVector() + UDinv * data.u[i][0]) + data.pa[i];
     }
   }
 
   // Pass 3, root to leaves: accelerations.
-  data.a_gf[0] = Motion<S>(-model.gravity.template cast<S>(), Vec3<S>::Zero());
+  data.oa[0] = Motion<S>(-model.gravity.template cast<S>(), Vec3<S>::Zero());
   for (JointIndex i = 1; i < n; ++i) {
     const Joint& j = model.joints[i];
-    const Motion<S> a_parent = data.liMi[i].actInv(data.a_gf[j.parent]) + data.c[i];
+    const Motion<S> a_parent = data.oa[j.parent] + data.oc[i];
     if (j.type == JointType::FreeFlyer) {
-      const Vec6<S> ddq = data.Iinv[i] * data.u[i] - a_parent.toVector();
-      data.ddq.template segment<6>(j.idx_v) = ddq;
-      data.a_gf[i] = a_parent + Motion<S>::fromVector(ddq);
+      const Eigen::LLT<Mat6<S>> llt(data.Ia[i]);
+      if (llt.info() != Eigen::Success)
+        detail::throwSingularArticulatedInertia(model, i, detail::scalarValue(data.Ia[i].trace()));
+      data.oa[i] = Motion<S>::fromVector(llt.solve(Vec6<S>(data.u[i] - data.pa[i].toVector())));
+      data.ddq.template segment<6>(j.idx_v) = data.oMi[i].actInv(data.oa[i] - a_parent).toVector();
       continue;
     }
     const S ddq = data.Dinv[i] * (data.u[i][0] - data.U[i].dot(a_parent.toVector()));
     data.ddq[j.idx_v] = ddq;
-    data.a_gf[i] = a_parent + j.subspace().template cast<S>() * ddq;
+    data.oa[i] = a_parent + Motion<S>::fromVector(data.J.col(j.idx_v)) * ddq;
   }
   return data.ddq;
 }

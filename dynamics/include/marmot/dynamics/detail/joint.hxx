@@ -28,8 +28,22 @@ template <class S>
 SE3<S> jointPlacement(const Joint& j, ConstVecRef<S> q) {
   const SE3<S> X = j.placement.template cast<S>();
   switch (j.type) {
-    case JointType::Revolute:
+    case JointType::Revolute: {
+      // Most joints turn about a coordinate axis: rotate two columns of X.R instead of a full product.
+      const Vec3<double>& a = j.axis;
+      for (int k = 0; k < 3; ++k) {
+        if (a[k] != 1.0 && a[k] != -1.0) continue;
+        using std::cos;
+        using std::sin;
+        const S c = cos(q[j.idx_q]), s = a[k] * sin(q[j.idx_q]);
+        const int i1 = (k + 1) % 3, i2 = (k + 2) % 3;
+        SE3<S> out(X.R, X.p);
+        out.R.col(i1) = c * X.R.col(i1) + s * X.R.col(i2);
+        out.R.col(i2) = c * X.R.col(i2) - s * X.R.col(i1);
+        return out;
+      }
       return SE3<S>(X.R * axisAngle<S>(j.axis, q[j.idx_q]), X.p);
+    }
     case JointType::Prismatic:
       return SE3<S>(X.R, X.p + X.R * (j.axis.template cast<S>() * q[j.idx_q]));
     case JointType::FreeFlyer: {
