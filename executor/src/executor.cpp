@@ -19,6 +19,7 @@ const char* toString(Feedforward f) {
     case Feedforward::TrajectoryEffort: return "trajectory effort";
     case Feedforward::InverseDynamics: return "inverse dynamics";
     case Feedforward::Gravity: return "gravity";
+    case Feedforward::GravityCompensation: return "gravity compensation";
     case Feedforward::None: return "none";
   }
   return "?";
@@ -127,7 +128,8 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
                                 : (fixed_base ? Feedforward::InverseDynamics : Feedforward::None);
   if (ff == Feedforward::TrajectoryEffort && !trajectory.hasEffort())
     throw std::invalid_argument("feed-forward from the trajectory's effort was asked for, but it has none");
-  if ((ff == Feedforward::InverseDynamics || ff == Feedforward::Gravity) && !fixed_base)
+  if ((ff == Feedforward::InverseDynamics || ff == Feedforward::Gravity ||
+       ff == Feedforward::GravityCompensation) && !fixed_base)
     throw std::invalid_argument(std::string("feed-forward by ") + toString(ff) +
                                 " needs a fixed-base model; give the trajectory an effort column instead");
 
@@ -190,10 +192,12 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
   const auto expected_cycles = static_cast<std::size_t>(run_end / period) + 16;
   TimingStatistics timing(period, std::min<std::size_t>(expected_cycles, 50'000'000));
 
-  // Gravity compensation for the safe hold (fixed base only), at the measured position.
+  // Gravity compensation at the measured position (safe hold, GravityCompensation; fixed base
+  // only); joints of the trajectory that the controller lacks are taken at the current sample.
+  TrajectorySample sample = first;
   const auto holdEffort = [&](const StateFrame& s) -> Eigen::VectorXd {
     if (!fixed_base || s.q.size() != n) return Eigen::VectorXd::Zero(n);
-    for (std::size_t c = 0; c < map.traj_idx_q.size(); ++c) q_full[map.traj_idx_q[c]] = first.q[c];
+    for (std::size_t c = 0; c < map.traj_idx_q.size(); ++c) q_full[map.traj_idx_q[c]] = sample.q[c];
     for (int j = 0; j < n; ++j) q_full[model_.joints[model_.jointIndex(names[j])].idx_q] = s.q[j];
     const VecX<double>& g = computeGeneralizedGravity(model_, data, q_full);
     Eigen::VectorXd out(n);
@@ -201,7 +205,6 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
     return out;
   };
 
-  TrajectorySample sample;
   CommandFrame command;
   command.period = period;
   command.joints.resize(n);
@@ -300,6 +303,9 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
       const VecX<double>& tau = ff == Feedforward::Gravity ? computeGeneralizedGravity(model_, data, q_full)
                                                            : rnea(model_, data, q_full, v_full, a_full);
       for (int j = 0; j < n; ++j) e_des[j] = tau[map.idx_v[j]];
+    } else if (ff == Feedforward::GravityCompensation) {
+      const Eigen::VectorXd g = holdEffort(state);
+      for (int j = 0; j < n; ++j) e_des[j] = g[j];
     } else if (ff == Feedforward::None) {
       e_des.setZero();
     }

@@ -82,6 +82,7 @@ struct MujocoSimulation::Impl {
   mjData* d = nullptr;
   mjData* scratch = nullptr;
   std::vector<int> qpos, dof;
+  std::vector<double> urdf_damping;  // MuJoCo dof_damping as loaded (the URDF's <dynamics damping>)
   Eigen::VectorXd effort_limit;
   MujocoSimulationOptions options;
   ~Impl() {
@@ -137,6 +138,7 @@ MujocoSimulation::MujocoSimulation(const std::string& urdf_path, std::vector<std
       throw std::runtime_error("joint '" + name + "' is not a hinge or slide joint in MuJoCo");
     s.qpos.push_back(s.m->jnt_qposadr[id]);
     s.dof.push_back(s.m->jnt_dofadr[id]);
+    s.urdf_damping.push_back(s.m->dof_damping[s.m->jnt_dofadr[id]]);
   }
   s.effort_limit = Eigen::VectorXd::Constant(joints(), INFINITY);
   effort_.setZero(joints());
@@ -206,18 +208,24 @@ void MujocoSimulation::step(const std::vector<JointCommand>& command, double dur
       const bool own = c.mode & kModeImpedance;
       const double K = own ? c.stiffness : s.options.default_stiffness;
       const double D = own ? c.damping : s.options.default_damping;
-      double tau = 0;
+      // The -D v part of the law goes through MuJoCo's joint damping, which its Euler integrator
+      // treats implicitly: stable for any D on light links (explicit, D dt / inertia must stay < 2).
+      double tau = 0, damping = 0;
       if (c.mode & kModeEffort) tau += c.effort;
       if (c.mode & kModePosition) tau += K * (c.position - q);
-      if (c.mode & kModeVelocity) tau += D * (c.velocity - v);
-      if (!std::isfinite(tau)) tau = 0;  // never feed NaN to the physics
+      if (c.mode & kModeVelocity) {
+        tau += D * c.velocity;
+        damping = D;
+      }
+      if (!std::isfinite(tau) || !std::isfinite(damping) || damping < 0) tau = damping = 0;  // never feed NaN
       const double limit = s.effort_limit[j];
-      if (std::abs(tau) > limit) {
-        tau = std::copysign(limit, tau);
+      if (std::abs(tau - damping * v) > limit) {  // saturate the whole law at the effort limit
+        tau = std::copysign(limit, tau - damping * v) + damping * v;
         saturated = true;
       }
       s.d->qfrc_applied[s.dof[j]] = tau;
-      effort_[j] = tau;
+      s.m->dof_damping[s.dof[j]] = s.urdf_damping[j] + damping;
+      effort_[j] = tau - damping * v;
     }
     if (saturated) ++saturated_steps_;
     mj_step(s.m, s.d);

@@ -10,3 +10,6 @@ target_compile_definitions(marmot_executor_fixtures PRIVATE
 marmot_add_test(test_executor_trajectory SOURCES test_trajectory.cpp LIBS marmot_executor_fixtures)
 marmot_add_test(test_executor_loop SOURCES test_loop.cpp LIBS marmot_executor_fixtures)
 marmot_add_test(test_executor_safety SOURCES test_safety.cpp LIBS marmot_executor_fixtures)
+marmot_add_test(test_executor_mujoco SOURCES test_mujoco_backend.cpp LIBS marmot_executor_fixtures)
+marmot_add_test(test_executor_protocol SOURCES test_protocol.cpp LIBS marmot::executor ZLIB::ZLIB)
+marmot_add_test(test_executor_udp SOURCES test_udp_link.cpp LIBS marmot_executor_fixtures)

@@ -32,6 +32,10 @@ enum class Feedforward {
   TrajectoryEffort, ///< the trajectory's effort column (refused if it has none)
   InverseDynamics,  ///< marmot RNEA at the interpolated (q, v, a) (fixed-base models)
   Gravity,          ///< marmot g(q) at the interpolated q (fixed-base models)
+  /// marmot g(q) at the MEASURED q of the cycle (gravity compensation; fixed-base models). Unlike
+  /// Gravity, it does not turn the mismatch g(q) - g(q_des) into a spring, which can push the arm
+  /// away from the pose when stiffness is zero.
+  GravityCompensation,
   None,
 };
 const char* toString(Feedforward f);

@@ -6,10 +6,13 @@
 // their meshes; contacts are off anyway), and a <mujoco><compiler .../></mujoco> block turns off
 // fusing of fixed joints, inertia from geometry and inertia balancing. URDF joint damping and
 // friction stay (MuJoCo passive damping and friction loss), as do joint limits.
-// The joint law is applied through qfrc_applied at every simulation step (not actuators, so that
-// impedance gains can change per command without rebuilding the model):
-//   effort = [EFFORT] effort + [POSITION] K (q_d - q) + [VELOCITY] D (v_d - v), clamped to the
-//   URDF effort limit; K, D the command's with the IMPEDANCE bit, else the default gains.
+// The joint law is applied at every simulation step (not through actuators, so that impedance
+// gains can change per command without rebuilding the model):
+//   effort = [EFFORT] effort + [POSITION] K (q_d - q) + [VELOCITY] D (v_d - v), saturated at the
+//   effort limit; K, D the command's with the IMPEDANCE bit, else the default gains.
+// Everything but -D v goes into qfrc_applied; -D v is added to MuJoCo's joint damping, which its
+// Euler integrator treats implicitly (an explicit D v would be unstable on light links: the hand of
+// the planar arm, 2e-3 kg m^2, at D = 10 and a 0.5 ms step).
 // weld_link latches a link to the world where it is at the initial configuration (a stance foot):
 // an <equality><weld/></equality> added after mj_saveLastXML, with a stiff solref.
 

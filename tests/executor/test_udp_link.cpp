@@ -1,0 +1,316 @@
+// The UDP link end to end on 127.0.0.1: executor at 1 kHz -> robot endpoint (MuJoCo) at 1 kHz.
+// Sequence accounting, 5% packet loss injected by a relay, robot process killed mid-stream,
+// executor stopped mid-stream (the robot holds), bad packets sent to a running robot.
+// MARMOT_UDP_TEST_SECONDS sets the length of the end-to-end run (default 10 s).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <thread>
+
+#include "executor/executor_fixtures.hpp"
+#include "marmot/executor/executor.hpp"
+#include "marmot/executor/loop_clock.hpp"
+#include "marmot/executor/udp_controller.hpp"
+#include "marmot/executor/udp_robot_endpoint.hpp"
+
+namespace marmot::executor {
+namespace {
+
+const std::vector<std::string> kJoints = {"shoulder", "elbow", "wrist"};
+const Eigen::Vector3d kHome(0.2, -0.3, 0.1);
+
+MujocoSimulationOptions simOptions() {
+  MujocoSimulationOptions o;
+  for (int j = 0; j < 3; ++j) o.initial_positions.emplace_back(kJoints[j], kHome[j]);
+  return o;
+}
+
+/// q = home + A (1 - cos(2 pi t / T)) / 2 per joint, `cycles` periods of T = 2 s, nodes every 20 ms.
+JointTrajectory swing(double seconds) {
+  const Eigen::Vector3d amplitude(0.6, -0.8, 0.5);
+  const double T = 2.0, w = 2 * M_PI / T;
+  JointTrajectory t;
+  t.joint_names = kJoints;
+  const int nodes = static_cast<int>(std::round(seconds / 0.02)) + 1;
+  for (int k = 0; k < nodes; ++k) {
+    const double time = k * 0.02;
+    t.times.push_back(time);
+    t.q.push_back(kHome + amplitude * (1 - std::cos(w * time)) / 2);
+    t.v.push_back(amplitude * w * std::sin(w * time) / 2);
+    t.a.push_back(amplitude * w * w * std::cos(w * time) / 2);
+  }
+  return t;
+}
+
+ExecutorOptions executorOptions() {
+  ExecutorOptions o;
+  o.stiffness_per_joint = Eigen::Vector3d(200, 100, 10);
+  o.damping_per_joint = Eigen::Vector3d(10, 5, 0.2);
+  // This 2-core machine is shared (load ~8 while others compile; stalls of 0.2 s seen): these
+  // tests check the accounting and the reactions, and must not abort on a stall.
+  o.safety.feedback_timeout = 0.5;
+  o.safety.max_consecutive_missed = 1000000;
+  o.safety.max_tracking_error = 0.2;
+  o.final_hold = 0.2;
+  return o;
+}
+
+/// A robot endpoint running in a thread of this process.
+struct RobotThread {
+  explicit RobotThread(UdpRobotEndpointOptions options = {})
+      : sim(test::planarArmUrdf(), kJoints, simOptions()), endpoint(sim, options) {
+    thread = std::thread([this] { endpoint.run(stop); });
+  }
+  ~RobotThread() { halt(); }
+  void halt() {
+    stop = true;
+    if (thread.joinable()) thread.join();
+  }
+  MujocoSimulation sim;
+  UdpRobotEndpoint endpoint;
+  std::atomic<bool> stop{false};
+  std::thread thread;
+};
+
+/// Relays datagrams between the executor and the robot, dropping a fraction in each direction.
+struct LossyRelay {
+  LossyRelay(std::uint16_t robot_port, double drop) : socket("127.0.0.1", 0), robot{"127.0.0.1", robot_port} {
+    thread = std::thread([this, drop] {
+      std::mt19937 rng(5);
+      std::bernoulli_distribution lose(drop);
+      std::vector<std::uint8_t> buf(4096);
+      UdpEndpoint from;
+      while (!stop) {
+        if (!socket.waitReadable(0.01)) continue;
+        while (const auto n = socket.receive(buf, &from)) {
+          const bool to_robot = from.port != robot.port;
+          if (to_robot) executor = from;
+          if (lose(rng)) {
+            ++(to_robot ? dropped_to_robot : dropped_to_executor);
+            continue;
+          }
+          socket.sendTo({buf.data(), *n}, to_robot ? robot : executor);
+          ++(to_robot ? forwarded_to_robot : forwarded_to_executor);
+        }
+      }
+    });
+  }
+  ~LossyRelay() {
+    stop = true;
+    thread.join();
+  }
+  UdpSocket socket;
+  UdpEndpoint robot, executor;
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> dropped_to_robot{0}, dropped_to_executor{0}, forwarded_to_robot{0},
+      forwarded_to_executor{0};
+  std::thread thread;
+};
+
+UdpController controllerTo(std::uint16_t port) {
+  UdpControllerOptions o;
+  o.robot = {"127.0.0.1", port};
+  return UdpController(kJoints, o);
+}
+
+double testSeconds() {
+  const char* env = std::getenv("MARMOT_UDP_TEST_SECONDS");
+  return env ? std::atof(env) : 10.0;
+}
+
+UdpRobotEndpointOptions patientRobot() {
+  UdpRobotEndpointOptions o;
+  o.command_timeout = 0.5;  // see executorOptions()
+  return o;
+}
+
+TEST(UdpLink, EndToEndAt1kHzWithSequenceAccounting) {
+  RobotThread robot(patientRobot());
+  UdpController link = controllerTo(robot.endpoint.port());
+  Executor executor(test::planarArm(), link, executorOptions());
+  const double seconds = testSeconds();
+  const ExecutorResult r = executor.run(swing(seconds));
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));  // let the last packets land
+  robot.halt();
+  const UdpRobotStatistics rs = robot.endpoint.statistics();
+  std::cout << seconds << " s streamed over UDP:\n" << r.summary() << "\nrobot: " << rs.text() << "\n";
+  ASSERT_TRUE(r.completed()) << r.abort.text;
+  EXPECT_EQ(rs.commands_received, r.link.commands_sent);  // loopback: nothing lost, nothing reordered
+  EXPECT_EQ(rs.commands_lost, 0u);
+  EXPECT_EQ(rs.commands_stale, 0u);
+  EXPECT_EQ(rs.rejects.total(), 0u);
+  EXPECT_EQ(r.link.packets_rejected, 0u);
+  EXPECT_LE(r.link.states_lost, r.link.states_received / 1000);
+  // Tracking depends on the machine's load (stalls of 0.1 s happen here); completing means it stayed
+  // under the 0.2 rad abort threshold.
+  EXPECT_LT(r.rms_tracking_error, 0.03);
+}
+
+TEST(UdpLink, FivePercentLossKeepsControlAndIsReported) {
+  RobotThread robot(patientRobot());
+  LossyRelay relay(robot.endpoint.port(), 0.05);
+  UdpController link = controllerTo(relay.socket.localPort());
+  Executor executor(test::planarArm(), link, executorOptions());
+  const ExecutorResult r = executor.run(swing(3.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  robot.halt();
+  const UdpRobotStatistics rs = robot.endpoint.statistics();
+  std::cout << r.summary() << "\nrobot: " << rs.text() << "\nrelay dropped " << relay.dropped_to_robot
+            << " commands and " << relay.dropped_to_executor << " states\n";
+  ASSERT_TRUE(r.completed()) << r.abort.text;
+  EXPECT_EQ(rs.hold_events, 0u) << "the robot kept control";
+  // (the last forwarded command may land after the robot stopped)
+  EXPECT_NEAR(double(rs.commands_received), double(relay.forwarded_to_robot.load()), 2);
+  // Every command the relay dropped is a gap the robot saw (except drops after its last command).
+  EXPECT_NEAR(double(rs.commands_lost), double(relay.dropped_to_robot), 3);
+  EXPECT_GT(r.link.robot_commands_lost, 0u);  // the executor reports the losses...
+  EXPECT_NEAR(double(r.link.robot_commands_lost), double(relay.dropped_to_robot), 5);
+  EXPECT_GT(r.link.states_lost, 0u);          // ... in both directions
+  EXPECT_NEAR(double(r.link.states_lost), double(relay.dropped_to_executor), 5);
+  const double rate = double(relay.dropped_to_robot) / (relay.dropped_to_robot + relay.forwarded_to_robot);
+  EXPECT_NEAR(rate, 0.05, 0.015);
+  EXPECT_LT(r.rms_tracking_error, 0.03);
+}
+
+TEST(UdpLink, KillingTheRobotProcessAbortsWithinTheFeedbackTimeout) {
+  int pipe_fds[2];
+  ASSERT_EQ(pipe(pipe_fds), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {  // the robot process
+    close(pipe_fds[0]);
+    MujocoSimulation sim(test::planarArmUrdf(), kJoints, simOptions());
+    UdpRobotEndpoint endpoint(sim, {});
+    const std::uint16_t port = endpoint.port();
+    if (write(pipe_fds[1], &port, sizeof port) != sizeof port) _exit(2);
+    std::atomic<bool> never{false};
+    endpoint.run(never);
+    _exit(0);
+  }
+  close(pipe_fds[1]);
+  std::uint16_t port = 0;
+  ASSERT_EQ(read(pipe_fds[0], &port, sizeof port), static_cast<ssize_t>(sizeof port));
+  close(pipe_fds[0]);
+
+  UdpController link = controllerTo(port);
+  ExecutorOptions options = executorOptions();
+  options.safety.feedback_timeout = 0.1;
+  options.safe_hold_duration = 0;
+  options.progress_interval = 0.001;
+  std::int64_t killed_ns = 0;
+  options.on_progress = [&](const ExecutorProgress& p) {
+    if (p.loop_time > 1.0 && killed_ns == 0) {
+      kill(child, SIGKILL);
+      killed_ns = monotonicNowNs();
+    }
+  };
+  Executor executor(test::planarArm(), link, options);
+  const ExecutorResult r = executor.run(swing(4.0));
+  const double reaction = (monotonicNowNs() - killed_ns) * 1e-9;
+  waitpid(child, nullptr, 0);
+  std::cout << r.abort.text << "; returned " << reaction * 1e3 << " ms after the kill\n";
+  ASSERT_FALSE(r.completed());
+  EXPECT_EQ(r.abort.kind, AbortReason::Kind::FeedbackLost);
+  EXPECT_NE(r.abort.text.find("robot feedback lost"), std::string::npos);
+  EXPECT_LT(reaction, options.safety.feedback_timeout + 0.05);
+  EXPECT_GT(reaction, options.safety.feedback_timeout - 0.005);
+}
+
+TEST(UdpLink, StoppingTheExecutorMakesTheRobotHoldWithinItsTimeout) {
+  UdpRobotEndpointOptions robot_options;
+  robot_options.command_timeout = 0.05;
+  RobotThread robot(robot_options);
+  UdpController link = controllerTo(robot.endpoint.port());
+  ExecutorOptions options = executorOptions();
+  options.safe_hold_duration = 0.0;
+  Executor* self = nullptr;
+  options.on_progress = [&](const ExecutorProgress& p) {
+    if (p.loop_time > 1.0) self->handle().abort("test stops the executor");
+  };
+  Executor executor(test::planarArm(), link, options);
+  self = &executor;
+  const ExecutorResult r = executor.run(swing(4.0));
+  const std::int64_t stopped = monotonicNowNs();
+  ASSERT_EQ(r.abort.kind, AbortReason::Kind::Requested);
+  // Poll the robot until it reports holding.
+  double held_after = -1;
+  while ((monotonicNowNs() - stopped) * 1e-9 < 1.0) {
+    if (robot.endpoint.statistics().holding) {
+      held_after = (monotonicNowNs() - stopped) * 1e-9;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  const Eigen::VectorXd q_hold = robot.sim.q();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  robot.halt();
+  const double hold_drift = (robot.sim.q() - q_hold).cwiseAbs().maxCoeff();
+  std::cout << "robot held " << held_after * 1e3 << " ms after the executor stopped (timeout "
+            << robot_options.command_timeout * 1e3 << " ms); drift over the next 0.5 s " << hold_drift << " rad\n";
+  ASSERT_GE(held_after, 0.0) << "the robot never held";
+  EXPECT_LT(held_after, robot_options.command_timeout + 0.03);
+  EXPECT_EQ(robot.endpoint.statistics().hold_events, 1u);
+  EXPECT_LT(hold_drift, 0.02);
+}
+
+TEST(UdpLink, BadPacketsToARunningRobotAreCountedNeverApplied) {
+  MujocoSimulation sim(test::planarArmUrdf(), kJoints, simOptions());
+  UdpRobotEndpointOptions o;
+  o.real_time = false;  // cycles driven by the test
+  UdpRobotEndpoint robot(sim, o);
+  UdpSocket sender("127.0.0.1", 0);
+  const UdpEndpoint to{"127.0.0.1", robot.port()};
+  const auto send = [&](const std::vector<std::uint8_t>& p) {
+    ASSERT_TRUE(sender.sendTo(p, to));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    robot.cycle();
+  };
+  CommandFrame good;
+  good.sequence = 1;
+  good.joints.assign(3, JointCommand{0, 0, 0.25, 0, 0, kModeEffort});
+  send(protocol::encodeCommand(good, 0));
+  ASSERT_EQ(robot.statistics().commands_received, 1u);
+  ASSERT_NEAR(sim.appliedEffort()[0], 0.25, 1e-15);
+
+  CommandFrame evil = good;
+  evil.sequence = 2;
+  evil.joints.assign(3, JointCommand{0, 0, 4.0, 0, 0, kModeEffort});
+  auto truncated = protocol::encodeCommand(evil, 0);
+  truncated.resize(truncated.size() - 5);
+  auto version = protocol::encodeCommand(evil, 0);
+  version[4] = 7;
+  auto crc = protocol::encodeCommand(evil, 0);
+  crc[50] ^= 0x10;
+  CommandFrame two = evil;
+  two.joints.resize(2);
+  send(truncated);
+  send(version);
+  send(crc);
+  send(protocol::encodeCommand(two, 0));
+  send({0x01, 0x02, 0x03});
+  std::mt19937 rng(1);
+  for (int i = 0; i < 200; ++i) {  // fuzz: random datagrams
+    std::vector<std::uint8_t> junk(1 + rng() % 400);
+    for (auto& b : junk) b = static_cast<std::uint8_t>(rng());
+    ASSERT_TRUE(sender.sendTo(junk, to));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  robot.cycle();
+  const UdpRobotStatistics s = robot.statistics();
+  std::cout << s.text() << "\n";
+  EXPECT_EQ(s.commands_received, 1u);
+  EXPECT_EQ(s.rejects.total(), 205u);
+  EXPECT_EQ(s.rejects.of(protocol::DecodeError::WrongVersion), 1u);
+  EXPECT_EQ(s.rejects.of(protocol::DecodeError::BadCrc), 1u);
+  EXPECT_EQ(s.rejects.of(protocol::DecodeError::WrongJointCount), 1u);
+  EXPECT_GE(s.rejects.of(protocol::DecodeError::LengthMismatch), 1u);
+  EXPECT_NEAR(sim.appliedEffort()[0], 0.25, 1e-15) << "a bad packet was applied";
+}
+
+}  // namespace
+}  // namespace marmot::executor
