@@ -1,9 +1,11 @@
 marmot_add_library(ocp
   SOURCES
+    src/derivative_check.cpp
     src/dynamics_defect.cpp
     src/nodes.cpp
     src/problem.cpp
     src/solution.cpp
     src/term.cpp
+    src/trajectory_io.cpp
     src/transcription.cpp
   PUBLIC_DEPS marmot::dynamics)

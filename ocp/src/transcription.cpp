@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "marmot/dynamics/autodiff.hpp"
 
@@ -57,7 +58,15 @@ Transcription::Transcription(const Problem& problem) : problem_(problem) {
       instances_.push_back(std::move(inst));
     }
   }
-  if (!problem.hasFreeFinalTime()) fixed_times_ = problem.nodeTimes(problem.fixedFinalTime());
+  if (problem.hasFixedTime()) {
+    fixed_times_ = problem.nodeTimes(problem.fixedFinalTime());
+  } else if (!problem.hasFreeFinalTime()) {
+    for (const Term& t : terms)
+      if (t.is_dynamics)
+        throw std::invalid_argument("the problem has dynamics but no time: call setTimeStep, setTimeSteps or "
+                                    "setFreeFinalTime");
+    fixed_times_.assign(problem.N() + 1, std::numeric_limits<double>::quiet_NaN());
+  }
 }
 
 int Transcription::blockOf(int variable, int node) const {
@@ -105,7 +114,7 @@ TermArgs<double> Transcription::argsAt(const Instance& inst, const Point& x, std
   TermArgs<double> args;
   args.values = std::span<const VecX<double>>(st);
   args.node = inst.node;
-  if (problem_.hasFreeFinalTime()) {
+  if (!problem_.hasFixedTime()) {
     args.time = args.dt = std::numeric_limits<double>::quiet_NaN();
   } else {
     const int N = problem_.N();

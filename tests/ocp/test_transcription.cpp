@@ -4,6 +4,7 @@
 
 #include "marmot/dynamics/explicit_integrators.hpp"
 #include "marmot/dynamics/urdf.hpp"
+#include "marmot/ocp/derivative_check.hpp"
 #include "marmot/ocp/transcription.hpp"
 
 namespace marmot::ocp {
@@ -112,6 +113,40 @@ TEST(Transcription, ManifoldStatesDifferentiateInTheTangent) {
                                                 : b.space->integrate(x0[&b - nlp.blocks().data()], dz);
   }
   expectJacobiansMatchFiniteDifferences(nlp, x0, 1e-6);
+}
+
+/// A term whose hand-written Jacobian is wrong: the public checker must name it.
+class WrongJacobianTerm final : public TermFunction {
+ public:
+  int outputSize() const override { return 1; }
+  void evaluate(const TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override { out[0] = in[0][0] * in[0][0]; }
+  bool jacobians(const TermArgs<double>& in, Eigen::Ref<VecX<double>> out, std::span<MatX<double>> jac) const override {
+    out[0] = in[0][0] * in[0][0];
+    jac[0](0, 0) = 3.0 * in[0][0];  // should be 2 x
+    return true;
+  }
+};
+
+TEST(DerivativeCheck, AcceptsJetTermsAndNamesAWrongHandWrittenJacobian) {
+  Problem p(3);
+  auto x = p.addState("x", 1);
+  p.addResidual("good", NodeSet::all(), {x, x.next().atNode(3)},
+                makeTerm(1, [](const auto& in, auto r) { r[0] = sin(in[0][0]) * in[1][0]; }));
+  p.addResidual("bad", NodeSet::all(), {x}, std::make_shared<WrongJacobianTerm>());
+  const Transcription nlp(p);
+  Transcription::Point pt = nlp.initialPoint();
+  for (std::size_t i = 0; i < pt.size(); ++i) pt[i][0] = 0.5 + 0.25 * i;
+  const DerivativeCheckReport all = checkDerivatives(nlp, pt);
+  EXPECT_FALSE(all.ok);
+  ASSERT_EQ(all.mismatches.size(), 4u);  // the bad term on nodes 0..3
+  for (const auto& m : all.mismatches) EXPECT_EQ(m.term, "bad");
+  EXPECT_NE(all.summary().find("term 'bad'"), std::string::npos);
+  DerivativeCheckOptions only_good;
+  only_good.terms = {"good"};
+  const DerivativeCheckReport good = checkDerivatives(nlp, pt, only_good);
+  EXPECT_TRUE(good.ok) << good.summary();
+  EXPECT_EQ(good.columns_checked, 7);  // node 3 reads x_3 twice: one block
+  EXPECT_LT(good.worst_error, 1e-8);
 }
 
 TEST(Transcription, RejectsTermsReadingMissingNodes) {

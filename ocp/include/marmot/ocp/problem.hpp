@@ -73,6 +73,9 @@ class Problem {
   /// The horizon T becomes a decision variable (a Single named "final_time"), dt_k = T / N.
   VariableRef setFreeFinalTime(double guess, double lower, double upper);
   bool hasFreeFinalTime() const { return final_time_.index >= 0; }
+  /// True once setTimeStep or setTimeSteps was called. A problem without time (static postures)
+  /// gives terms NaN for time and dt, and may not have dynamics.
+  bool hasFixedTime() const { return fixed_time_; }
   VariableRef finalTime() const;                  ///< throws if the final time is fixed
   /// dt_k of a fixed-time problem (throws for free final time); times of the nodes.
   double timeStep(int interval) const;
