@@ -46,7 +46,6 @@ Result Solver::solve(const ocp::Problem& problem, const Options& options, const 
       for (const auto& inst : nlp.instances()) nlp.evaluate(inst, x, r, nullptr);
     }
     Result r = doSolve(nlp, x, options);
-    r.solver = result.solver.empty() ? r.solver : result.solver;
     r.solver = name();
     r.solution = nlp.solution(x);
     r.cost = r.solution.cost;
@@ -54,8 +53,10 @@ Result Solver::solve(const ocp::Problem& problem, const Options& options, const 
     // A backend may think it converged while the point is infeasible by our measure: say so.
     if (r.status == Status::Converged && r.max_violation > options.constraint_tolerance) {
       r.status = Status::NotConverged;
-      r.message += " (but the maximum constraint violation " + std::to_string(r.max_violation) +
-                   " exceeds the tolerance " + std::to_string(options.constraint_tolerance) + ")";
+      char why[160];
+      std::snprintf(why, sizeof why, " (but the maximum constraint violation %.3g exceeds the tolerance %.3g)",
+                    r.max_violation, options.constraint_tolerance);
+      r.message += why;
     }
     result = std::move(r);
   } catch (const std::invalid_argument& e) {
