@@ -7,5 +7,9 @@ marmot_add_library(constraints
     src/frame_terms.cpp
     src/regularisation.cpp
     src/joint_limits.cpp
+    src/collision_model.cpp
+    src/self_collision.cpp
   PUBLIC_DEPS marmot::ocp
   PRIVATE_DEPS fcl)
+# collision_model.cpp reads <collision> elements with urdfdom.
+target_link_libraries(marmot_constraints PRIVATE urdfdom::urdfdom_model)

@@ -1,0 +1,175 @@
+#pragma once
+// Collision geometry of a robot for self-collision distances, computed with FCL 0.7.
+//
+// Model/data split, as in dynamics/: a CollisionModel is constant (the robot Model, primitive
+// shapes attached to link frames, the list of active pairs); a CollisionData holds what one
+// evaluation updates (kinematics Data, FCL objects, distances). One CollisionData per thread.
+//
+//   Model model = buildModelFromUrdfFile(path);
+//   CollisionModel collision = CollisionModel::fromUrdfFile(path, model);
+//   CollisionData data(collision);
+//   computeDistances(collision, data, q);   // data.distances[k] for active pair k
+//
+// Signed distances: positive when separated, minus the penetration depth when the shapes overlap.
+// Pairs with a sphere in closed form; box/cylinder pairs with FCL's libccd solver (GJK, then EPA
+// with enable_signed_distance for overlapping pairs; see CollisionOptions and /work/shared/FACTS.md).
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "marmot/dynamics/data.hpp"
+#include "marmot/dynamics/model.hpp"
+#include "marmot/dynamics/scalar.hpp"
+
+namespace marmot::constraints {
+
+/// Thrown for every collision description refused; what() names the source and the link at fault.
+struct CollisionModelError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+enum class ShapeType { Box, Cylinder, Sphere };
+const char* toString(ShapeType t);
+
+/// A convex primitive centred on its own frame. Cylinders have their axis along z (URDF).
+struct Shape {
+  ShapeType type = ShapeType::Sphere;
+  /// Box: full side lengths (x, y, z). Cylinder: (radius, length, 0). Sphere: (radius, 0, 0).
+  Vec3<double> size = Vec3<double>::Zero();
+
+  /// Throw std::invalid_argument unless every dimension is positive and finite.
+  static Shape box(double x, double y, double z);
+  static Shape cylinder(double radius, double length);
+  static Shape sphere(double radius);
+};
+
+/// One collision geometry: a shape fixed to a link.
+struct CollisionGeometry {
+  std::string name;                 ///< "<link>/<collision name>", or "<link>/<index>" if unnamed
+  std::string link;                 ///< the link (a Body frame of the model)
+  Shape shape;
+  SE3<double> link_placement;       ///< linkMgeometry (URDF <collision><origin>)
+  // Filled by the CollisionModel constructor:
+  FrameIndex frame = -1;            ///< the link's Body frame
+  JointIndex joint = -1;            ///< frames[frame].parent_joint: the rigid body carrying it
+  SE3<double> joint_placement;      ///< jointMgeometry
+};
+
+/// Geometry indices of an active pair, first < second.
+struct CollisionPair {
+  int first = -1, second = -1;
+};
+
+struct CollisionOptions {
+  /// Refuse (CollisionModelError) what is otherwise skipped with a warning: mesh geometries.
+  bool strict = false;
+  /// Skip pairs of links whose bodies are joined by one joint (parent / child bodies).
+  bool exclude_adjacent = true;
+  /// Further pairs of links never checked (order within a pair does not matter). Unknown link
+  /// names are refused.
+  std::vector<std::pair<std::string, std::string>> excluded_link_pairs;
+  /// FCL GJK stopping threshold for separated box/cylinder pairs (FCL's distance_tolerance). At
+  /// FCL's default, 1e-6, distance errors of up to ~3e-5 m were measured on cylinders. The nearest
+  /// points (hence the Jacobian) converge more slowly than the distance: on anymal, the Jacobian's
+  /// relative error against finite differences was 2e-5 at 1e-12, 9e-7 at 1e-14, 3e-7 at 1e-15,
+  /// with about the same cost at 1e-12 and 1e-15: ~2.5 ms per evaluation of its 624 pairs.
+  double distance_tolerance = 1e-15;
+  /// FCL EPA threshold for overlapping box/cylinder pairs: the penetration depth is accurate to
+  /// about this much. Not below ~1e-7: FCL 0.7's EPA aborts the process (an assert compiled into
+  /// libfcl.so) on curved shapes at tight tolerances.
+  double penetration_tolerance = 1e-6;
+  /// Receives each warning (also kept in CollisionModel::warnings()). Default: print to stderr.
+  std::function<void(const std::string&)> on_warning;
+};
+
+/// Signed distance between two shapes and the nearest points (world frame). For overlapping
+/// shapes, point_a is the point of A deepest inside B and point_b that of B deepest inside A.
+struct SignedDistance {
+  double distance = 0.0;
+  Vec3<double> point_a = Vec3<double>::Zero();
+  Vec3<double> point_b = Vec3<double>::Zero();
+  /// Unit vector along which moving B (relative to A) increases the distance fastest: (pB - pA) /
+  /// distance. When the nearest points coincide (touching shapes), the direction between the shape
+  /// centres; zero if those coincide too.
+  Vec3<double> normal = Vec3<double>::Zero();
+};
+
+/// Signed distance between shape a at world placement oMa and shape b at oMb. Pairs with a sphere
+/// are computed in closed form (exact, penetration included); box and cylinder pairs with FCL
+/// (GJK at distance_tolerance when separated, EPA at penetration_tolerance when overlapping).
+SignedDistance signedDistance(const Shape& a, const SE3<double>& oMa, const Shape& b, const SE3<double>& oMb,
+                              double distance_tolerance = 1e-15, double penetration_tolerance = 1e-6);
+
+class CollisionModel {
+ public:
+  /// Attaches each geometry to the Body frame of its link (throws CollisionModelError naming an
+  /// unknown link) and builds the active pairs: every pair of geometries on different links,
+  /// minus pairs on the same rigid body (links merged by fixed joints), minus adjacent bodies
+  /// (options.exclude_adjacent), minus options.excluded_link_pairs.
+  /// Pair order: lexicographic in (first, second) geometry indices.
+  CollisionModel(Model model, std::vector<CollisionGeometry> geometries, const CollisionOptions& options = {});
+
+  /// The <collision> elements (box, cylinder, sphere) of every link of a URDF, in the model's frame
+  /// order (depth-first), each link's elements in document order. Meshes are skipped with a
+  /// warning naming the link, or refused in strict mode. `model` must be built from the same URDF
+  /// (with or without floating_base).
+  static CollisionModel fromUrdfString(const std::string& xml, Model model, const CollisionOptions& options = {},
+                                       const std::string& source_name = "<string>");
+  static CollisionModel fromUrdfFile(const std::string& path, Model model, const CollisionOptions& options = {});
+
+  const Model& model() const { return model_; }
+  const std::vector<CollisionGeometry>& geometries() const { return geometries_; }
+  const std::vector<CollisionPair>& pairs() const { return pairs_; }
+  int numPairs() const { return static_cast<int>(pairs_.size()); }
+  /// (link of first, link of second) for each active pair, in pair order.
+  std::vector<std::pair<std::string, std::string>> activePairLinks() const;
+  /// "geometry_a <-> geometry_b" for pair k.
+  std::string describePair(int k) const;
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  double distanceTolerance() const { return distance_tolerance_; }
+  double penetrationTolerance() const { return penetration_tolerance_; }
+
+  /// FCL geometries, one per CollisionGeometry (defined in the source file: FCL stays private).
+  struct FclShapes;
+  const FclShapes& fclShapes() const { return *fcl_shapes_; }
+
+ private:
+  Model model_;
+  std::vector<CollisionGeometry> geometries_;
+  std::vector<CollisionPair> pairs_;
+  std::vector<std::string> warnings_;
+  double distance_tolerance_ = 1e-15;
+  double penetration_tolerance_ = 1e-6;
+  std::shared_ptr<const FclShapes> fcl_shapes_;
+};
+
+/// Per-evaluation state for one CollisionModel. Make CollisionData objects of one model from one
+/// thread at a time (FCL writes the shared geometry's local bounding box when it makes an object);
+/// using distinct ones concurrently is safe. SelfCollisionDistance keeps such a pool.
+class CollisionData {
+ public:
+  explicit CollisionData(const CollisionModel& model);
+  ~CollisionData();
+  CollisionData(CollisionData&&) noexcept;
+  CollisionData& operator=(CollisionData&&) noexcept;
+
+  Data<double> data;                          ///< kinematics of model.model()
+  std::vector<SE3<double>> oMg;               ///< world placement of each geometry
+  std::vector<SignedDistance> distances;      ///< one per active pair, in pair order
+
+  struct FclObjects;  // FCL collision objects (source file)
+  FclObjects& fclObjects() { return *fcl_; }
+
+ private:
+  std::unique_ptr<FclObjects> fcl_;
+};
+
+/// Forward kinematics at q (size model.nq), geometry placements, then the signed distance and
+/// nearest points of every active pair into data.distances.
+void computeDistances(const CollisionModel& model, CollisionData& data, ConstVecRef<double> q);
+
+}  // namespace marmot::constraints
