@@ -13,7 +13,7 @@ function(marmot_add_test name)
 endfunction()
 
 add_subdirectory(support)
-foreach(area dynamics integrators oracle apps consumer ocp solvers problems constraints executor)
+foreach(area dynamics integrators oracle apps consumer ocp solvers problems constraints marm executor)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
