@@ -9,6 +9,8 @@ add_executable(marmot
   commands/model_command.cpp
   commands/model_info.cpp
   commands/model_eval.cpp
+  commands/stream_command.cpp
+  commands/robot_sim_command.cpp
   common/json_output.cpp
   common/model_loading.cpp
   common/number_list.cpp)
@@ -16,6 +18,7 @@ target_include_directories(marmot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(marmot PRIVATE -Wall -Wextra)
 target_compile_definitions(marmot PRIVATE MARMOT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(marmot PRIVATE marmot::dynamics CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(marmot PRIVATE marmot::executor)  # stream, robot-sim
 set_target_properties(marmot PROPERTIES OUTPUT_NAME marmot)
 
 install(TARGETS marmot EXPORT marmotTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("marmot ") + MARMOT_VERSION);
   app.require_subcommand(1);
   addModelCommand(app);
+  addStreamCommand(app);
+  addRobotSimCommand(app);
   // After the commands: CLI11 copies a parent's footer into subcommands created later.
   app.footer("Examples:\n"
              "  marmot model info apps/examples/planar_arm.urdf\n"

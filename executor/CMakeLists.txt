@@ -19,6 +19,7 @@ marmot_add_library(executor
     src/protocol.cpp
     src/safety.cpp
     src/timing_statistics.cpp
+    src/trajectory_csv.cpp
     src/trajectory_validation.cpp
     src/udp_controller.cpp
     src/udp_robot_endpoint.cpp

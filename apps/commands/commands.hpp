@@ -7,5 +7,9 @@ namespace marmot::cli {
 
 /// `marmot model info|eval`: what a URDF becomes, and its dynamics at one state.
 void addModelCommand(CLI::App& app);
+/// `marmot stream <trajectory>`: stream a joint trajectory to a joint controller (executor).
+void addStreamCommand(CLI::App& app);
+/// `marmot robot-sim`: the robot side of the UDP link, simulated by MuJoCo.
+void addRobotSimCommand(CLI::App& app);
 
 }  // namespace marmot::cli

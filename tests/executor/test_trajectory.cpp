@@ -6,7 +6,11 @@
 #include <random>
 
 #include "executor/executor_fixtures.hpp"
+#include <filesystem>
+#include <fstream>
+
 #include "marmot/executor/interpolation.hpp"
+#include "marmot/executor/trajectory_csv.hpp"
 #include "marmot/executor/trajectory_validation.hpp"
 
 namespace marmot::executor {
@@ -160,6 +164,43 @@ TEST(Interpolation, EffortIsLinearBetweenNodes) {
   const double t_mid = 0.5 * (t.times[3] + t.times[4]);
   EXPECT_NEAR(interp.sample(t_mid).effort[0], 3.5, 1e-12);
   EXPECT_NEAR(interp.sample(t_mid).effort[1], -7.0, 1e-12);
+}
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(TrajectoryCsv, ReadsJointColumnsAndIgnoresTheRest) {
+  const std::string path = writeTemp("marmot_exec_ok.csv",
+                                     "# comment\ntime,q.elbow,v.elbow,tau.elbow,q.shoulder,v.shoulder,tau.shoulder,f.z\n"
+                                     "0,0.1,0,1.5,0.2,0,2.5,9\n"
+                                     "0.5,0.3,0.1,1.0,0.4,0.2,2.0,9\n"
+                                     "1.0,0.5,0,,0.6,0,,9\n");
+  const LoadedTrajectory l = loadTrajectoryCsv(path, test::planarArm());
+  EXPECT_EQ(l.trajectory.joint_names, (std::vector<std::string>{"shoulder", "elbow"}));  // model order
+  ASSERT_EQ(l.trajectory.nodes(), 3);
+  EXPECT_EQ(l.trajectory.q[1][0], 0.4);
+  EXPECT_EQ(l.trajectory.effort[2][1], 1.0);  // empty input on the last node: the previous value
+  EXPECT_EQ(l.ignored_columns, (std::vector<std::string>{"f.z"}));
+  EXPECT_TRUE(trajectoryViolations(l.trajectory, test::planarArm()).empty());
+  std::filesystem::remove(path);
+}
+
+TEST(TrajectoryCsv, ErrorsNameFileLineAndColumn) {
+  const std::string path = writeTemp("marmot_exec_bad.csv", "time,q.elbow,v.elbow\n0,0.1,0\n0.5,abc,0\n");
+  try {
+    loadTrajectoryCsv(path, test::planarArm());
+    FAIL();
+  } catch (const TrajectoryCsvError& e) {
+    EXPECT_NE(std::string(e.what()).find("marmot_exec_bad.csv:3:2: 'abc' is not a number (column 'q.elbow')"),
+              std::string::npos) << e.what();
+  }
+  const std::string no_v = writeTemp("marmot_exec_nov.csv", "time,q.elbow\n0,0.1\n");
+  EXPECT_THROW(loadTrajectoryCsv(no_v, test::planarArm()), TrajectoryCsvError);
+  std::filesystem::remove(path);
+  std::filesystem::remove(no_v);
 }
 
 }  // namespace

@@ -1,0 +1,198 @@
+// `marmot stream <trajectory> --urdf FILE --backend mujoco|udp://127.0.0.1:PORT|dry-run`:
+// validates the trajectory, streams it at the controller rate with a progress line on stderr, and
+// prints the result (tracking, timing, link counters, abort reason) as JSON on stdout. SIGINT stops
+// the stream in a controlled way: the handler only sets a flag that the loop reads.
+#include "commands/stream_command.hpp"
+
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "common/json_output.hpp"
+#include "common/usage_error.hpp"
+#include "marmot/dynamics/urdf.hpp"
+#include "marmot/executor/dry_run_controller.hpp"
+#include "marmot/executor/executor.hpp"
+#include "marmot/executor/mujoco_controller.hpp"
+#include "marmot/executor/trajectory_csv.hpp"
+#include "marmot/executor/trajectory_validation.hpp"
+#include "marmot/executor/udp_controller.hpp"
+
+namespace marmot::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void onInterrupt(int) { g_interrupted.store(true); }
+
+struct StreamArgs {
+  std::string trajectory, urdf, backend = "dry-run", log, weld, feedforward = "auto";
+  double rate = 1000, slowdown = 1, stiffness = 100, damping = 5;
+  double max_tracking_error = 0.1, feedback_timeout = 0.05, final_hold = 0.5;
+  int max_missed = 10;
+  bool allow_remote = false, fast = false, quiet = false;
+};
+
+executor::Feedforward parseFeedforward(const std::string& s) {
+  using executor::Feedforward;
+  if (s == "auto") return Feedforward::Automatic;
+  if (s == "trajectory") return Feedforward::TrajectoryEffort;
+  if (s == "inverse-dynamics") return Feedforward::InverseDynamics;
+  if (s == "gravity") return Feedforward::Gravity;
+  if (s == "gravity-compensation") return Feedforward::GravityCompensation;
+  if (s == "none") return Feedforward::None;
+  throw UsageError("--feedforward must be auto, trajectory, inverse-dynamics, gravity, gravity-compensation or none, not '" + s + "'");
+}
+
+json resultJson(const executor::ExecutorResult& r, const std::string& backend) {
+  json tracking = json::array();
+  for (const auto& t : r.tracking) tracking.push_back({{"joint", t.joint}, {"max", t.max_error}, {"rms", t.rms_error}});
+  const auto summary = [](const executor::DurationSummary& s) {
+    return json{{"min", s.min}, {"mean", s.mean}, {"p50", s.p50}, {"p99", s.p99}, {"max", s.max}};
+  };
+  json out{{"status", r.completed() ? "completed" : "aborted"},
+           {"abort_kind", executor::toString(r.abort.kind)},
+           {"abort_reason", r.abort.text},
+           {"backend", backend},
+           {"ramp_time", r.ramp_time},
+           {"streamed", r.streamed},
+           {"duration", r.played_duration},
+           {"commands_sent", r.commands_sent},
+           {"states_received", r.states_received},
+           {"tracking", {{"max", r.max_tracking_error}, {"rms", r.rms_tracking_error}, {"joints", tracking}}},
+           {"timing_us", {{"nominal_period", r.timing.nominal_period_us},
+                          {"period", summary(r.timing.period)},
+                          {"wakeup_latency", summary(r.timing.latency)},
+                          {"work", summary(r.timing.work)},
+                          {"jitter_rms", r.timing.jitter_rms_us},
+                          {"jitter_max", r.timing.jitter_max_us},
+                          {"cycles", r.timing.cycles},
+                          {"missed_deadlines", r.timing.missed_deadlines},
+                          {"max_consecutive_missed", r.timing.max_consecutive_missed}}}};
+  if (backend.rfind("udp://", 0) == 0)
+    out["link"] = {{"commands_sent", r.link.commands_sent},
+                   {"robot_commands_received", r.link.robot_commands_received},
+                   {"robot_commands_lost", r.link.robot_commands_lost},
+                   {"robot_packets_rejected", r.link.robot_packets_rejected},
+                   {"states_received", r.link.states_received},
+                   {"states_lost", r.link.states_lost},
+                   {"packets_rejected", r.link.packets_rejected},
+                   {"robot_holding", r.link.robot_holding}};
+  return out;
+}
+
+void runStream(const StreamArgs& a) {
+  if (!(a.rate > 0)) throw UsageError("--rate must be > 0");
+  if (!(a.slowdown >= 1e-3)) throw UsageError("--slowdown must be >= 0.001");
+  const Model model = buildModelFromUrdfFile(a.urdf, UrdfOptions{false, false, [](const std::string& w) {
+                                                       std::cerr << "marmot: warning: " << w << "\n";
+                                                     }});
+  executor::LoadedTrajectory loaded = executor::loadTrajectoryCsv(a.trajectory, model);
+  const executor::JointTrajectory& trajectory = loaded.trajectory;
+  if (!a.quiet && !loaded.ignored_columns.empty())
+    std::cerr << "marmot: " << loaded.ignored_columns.size() << " column(s) not streamed (not q/v/a/tau of a 1-DoF joint)\n";
+  executor::requireValidTrajectory(trajectory, model);  // before any backend is opened
+
+  std::unique_ptr<executor::MujocoSimulation> sim;
+  std::unique_ptr<executor::JointController> controller;
+  const std::vector<std::string>& joints = trajectory.joint_names;
+  if (a.backend == "dry-run") {
+    controller = std::make_unique<executor::DryRunController>(joints, trajectory.q.front());
+  } else if (a.backend == "mujoco") {
+    executor::MujocoSimulationOptions o;
+    o.weld_link = a.weld;
+    for (int j = 0; j < trajectory.joints(); ++j) o.initial_positions.emplace_back(joints[j], trajectory.q.front()[j]);
+    sim = std::make_unique<executor::MujocoSimulation>(a.urdf, joints, o);
+    Eigen::VectorXd limits(trajectory.joints());
+    for (int j = 0; j < trajectory.joints(); ++j) limits[j] = model.joints[model.jointIndex(joints[j])].effort;
+    sim->setEffortLimits(limits);
+    controller = std::make_unique<executor::MujocoController>(*sim);
+  } else if (a.backend.rfind("udp://", 0) == 0) {
+    if (!a.weld.empty()) throw UsageError("--weld applies to the mujoco backend (give it to 'marmot robot-sim')");
+    executor::UdpControllerOptions o;
+    try {
+      o.robot = executor::parseUdpEndpoint(a.backend);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--backend: ") + e.what());
+    }
+    o.allow_remote = a.allow_remote;
+    if (!executor::isLoopback(o.robot.host) && !a.allow_remote)
+      throw UsageError("--backend " + a.backend + " is not a loopback address; add --allow-remote to stream to another machine");
+    controller = std::make_unique<executor::UdpController>(joints, o);
+  } else {
+    throw UsageError("--backend must be mujoco, dry-run or udp://HOST:PORT, not '" + a.backend + "'");
+  }
+
+  executor::ExecutorOptions options;
+  options.rate_hz = a.rate;
+  options.slowdown = a.slowdown;
+  options.stiffness = a.stiffness;
+  options.damping = a.damping;
+  options.feedforward = parseFeedforward(a.feedforward);
+  options.final_hold = a.final_hold;
+  options.log_path = a.log;
+  options.safety.max_tracking_error = a.max_tracking_error;
+  options.safety.feedback_timeout = a.feedback_timeout;
+  options.safety.max_consecutive_missed = a.max_missed;
+  options.interrupt = &g_interrupted;
+  if (!a.quiet)
+    options.on_progress = [](const executor::ExecutorProgress& p) {
+      std::fprintf(stderr, "\r%-6s %7.2f / %.2f s streamed | tracking %.4f (max %.4f) | missed deadlines %llu   ",
+                   p.phase.c_str(), p.streamed, p.duration, p.tracking_error, p.max_tracking_error,
+                   static_cast<unsigned long long>(p.missed_deadlines));
+    };
+  std::unique_ptr<executor::LoopClock> clock;
+  if (a.fast) {
+    if (a.backend != "mujoco" && a.backend != "dry-run") throw UsageError("--fast needs the mujoco or dry-run backend");
+    clock = std::make_unique<executor::SimulatedClock>();
+  }
+
+  struct sigaction action {}, previous{};
+  action.sa_handler = onInterrupt;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &previous);
+  executor::Executor ex(model, *controller, options, clock.get());
+  executor::ExecutorResult result;
+  try {
+    result = ex.run(trajectory);
+  } catch (...) {
+    sigaction(SIGINT, &previous, nullptr);
+    throw;
+  }
+  sigaction(SIGINT, &previous, nullptr);
+  if (!a.quiet) std::fprintf(stderr, "\n%s\n", result.summary().c_str());
+  printJson(resultJson(result, a.backend));
+  if (!result.completed()) throw std::runtime_error("stream aborted: " + result.abort.text);
+}
+
+}  // namespace
+
+void addStreamCommand(CLI::App& app) {
+  auto args = std::make_shared<StreamArgs>();
+  CLI::App* c = app.add_subcommand("stream", "Stream a joint trajectory to a joint controller (docs/executor.md)");
+  c->add_option("trajectory", args->trajectory, "Trajectory CSV (time, q.J, v.J[, a.J, tau.J] columns)")
+      ->required()->check(CLI::ExistingFile);
+  c->add_option("--urdf", args->urdf, "Robot URDF (limits, dynamics for feed-forward, the simulated robot)")
+      ->required()->check(CLI::ExistingFile);
+  c->add_option("--backend", args->backend, "mujoco | udp://127.0.0.1:PORT | dry-run")->capture_default_str();
+  c->add_option("--rate", args->rate, "Controller rate, Hz")->capture_default_str();
+  c->add_option("--slowdown", args->slowdown, "Play the trajectory this many times slower")->capture_default_str();
+  c->add_option("--log", args->log, "Log every command and state to this file (flushed every 100 ms)");
+  c->add_option("--weld", args->weld, "mujoco backend: latch this link to the world where it starts");
+  c->add_option("--stiffness", args->stiffness, "Joint stiffness sent with every command, N m/rad")->capture_default_str();
+  c->add_option("--damping", args->damping, "Joint damping sent with every command, N m s/rad")->capture_default_str();
+  c->add_option("--feedforward", args->feedforward,
+                "auto | trajectory | inverse-dynamics | gravity | gravity-compensation | none")->capture_default_str();
+  c->add_option("--max-tracking-error", args->max_tracking_error, "Abort above this |q_cmd - q|, rad")->capture_default_str();
+  c->add_option("--feedback-timeout", args->feedback_timeout, "Abort when no state arrives for this long, s")->capture_default_str();
+  c->add_option("--max-missed", args->max_missed, "Abort after this many consecutive missed deadlines")->capture_default_str();
+  c->add_option("--final-hold", args->final_hold, "Hold the last pose this long, s")->capture_default_str();
+  c->add_flag("--allow-remote", args->allow_remote, "Allow a udp:// address outside 127.0.0.0/8");
+  c->add_flag("--fast", args->fast, "mujoco/dry-run: run as fast as possible instead of in real time");
+  c->add_flag("--quiet", args->quiet, "No progress line or summary on stderr");
+  c->callback([args] { runStream(*args); });
+}
+
+}  // namespace marmot::cli
