@@ -11,13 +11,15 @@ add_executable(marmot
   commands/model_eval.cpp
   commands/stream_command.cpp
   commands/robot_sim_command.cpp
+  commands/list_command.cpp
+  commands/solve_command.cpp
   common/json_output.cpp
   common/model_loading.cpp
   common/number_list.cpp)
 target_include_directories(marmot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(marmot PRIVATE -Wall -Wextra)
 target_compile_definitions(marmot PRIVATE MARMOT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(marmot PRIVATE marmot::dynamics CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(marmot PRIVATE marmot::dynamics marmot::problems CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(marmot PRIVATE marmot::executor)  # stream, robot-sim
 set_target_properties(marmot PROPERTIES OUTPUT_NAME marmot)
 

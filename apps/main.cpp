@@ -1,11 +1,13 @@
 // The marmot command line: builds the parser from the command groups in commands/, runs the chosen
 // command, and turns every failure into one line on stderr and a non-zero exit code
-// (kExitUsage for a wrong command line, kExitFailure for a model or computation that fails).
+// (kExitUsage for a wrong command line, kExitFailure for a model or computation that fails,
+// kExitNotSolved for a solve whose result is not usable).
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
 
 #include "commands/commands.hpp"
+#include "commands/solve_command.hpp"
 #include "common/one_line.hpp"
 #include "common/usage_error.hpp"
 
@@ -56,10 +58,14 @@ int main(int argc, char** argv) {
   addModelCommand(app);
   addStreamCommand(app);
   addRobotSimCommand(app);
+  addListCommand(app);
+  addSolveCommand(app);
   // After the commands: CLI11 copies a parent's footer into subcommands created later.
   app.footer("Examples:\n"
              "  marmot model info apps/examples/planar_arm.urdf\n"
              "  marmot model eval apps/examples/planar_arm.urdf --q 0.3,-0.6,0.2 --v 0.1,0,0\n"
+             "  marmot list\n"
+             "  marmot solve cart-pole --solver ipopt --nodes 100 --out swing.csv --json\n"
              "Run 'marmot <command> --help' for a command's options; docs/cli.md describes the JSON.");
 
   try {
@@ -71,6 +77,8 @@ int main(int argc, char** argv) {
     return reportError(parseErrorMessage(app, e), kExitUsage);
   } catch (const UsageError& e) {
     return reportError(e.what(), kExitUsage);
+  } catch (const NotSolvedError& e) {
+    return reportError(e.what(), kExitNotSolved);
   } catch (const std::exception& e) {
     return reportError(e.what(), kExitFailure);
   } catch (...) {

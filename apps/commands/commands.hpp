@@ -11,5 +11,9 @@ void addModelCommand(CLI::App& app);
 void addStreamCommand(CLI::App& app);
 /// `marmot robot-sim`: the robot side of the UDP link, simulated by MuJoCo.
 void addRobotSimCommand(CLI::App& app);
+/// `marmot list`: the named problems, solvers and integrators.
+void addListCommand(CLI::App& app);
+/// `marmot solve <problem>`: solve a named problem, optionally write its trajectory.
+void addSolveCommand(CLI::App& app);
 
 }  // namespace marmot::cli

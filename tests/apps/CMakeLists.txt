@@ -12,3 +12,11 @@ target_compile_definitions(test_cli_model PRIVATE
   MARMOT_CLI="$<TARGET_FILE:marmot>"
   MARMOT_CLI_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/apps/examples")
 add_dependencies(test_cli_model marmot)
+
+marmot_add_test(test_cli_solve
+  SOURCES test_cli_solve.cpp cli_runner.cpp
+  LIBS marmot::problems nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_solve PRIVATE
+  MARMOT_CLI="$<TARGET_FILE:marmot>"
+  MARMOT_CLI_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/apps/examples")
+add_dependencies(test_cli_solve marmot)

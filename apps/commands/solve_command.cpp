@@ -1,0 +1,152 @@
+// `marmot solve <problem> [--solver S] [--integrator I] [--nodes N] [--out FILE] [--json]
+// [--verbose] [--max-iterations K]`. Exit codes: 0 converged (usable), 3 solved but not usable,
+// 2 wrong command line (unknown problem, solver or integrator, bad --nodes), 1 other failures
+// (e.g. the trajectory cannot be written).
+#include "commands/solve_command.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "common/json_output.hpp"
+#include "common/usage_error.hpp"
+#include "marmot/ocp/trajectory_io.hpp"
+#include "marmot/problems/problem_spec.hpp"
+#include "marmot/solvers/solver.hpp"
+
+namespace marmot::cli {
+namespace {
+
+json numberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+void runSolve(const SolveRequest& req) {
+  // --- everything the command line names, checked before any work ---
+  const problems::ProblemSpec* spec = nullptr;
+  std::unique_ptr<solvers::Solver> solver;
+  problems::BuiltProblem built;
+  try {
+    spec = &problems::findProblem(req.problem);
+    solver = solvers::makeSolver(req.solver);
+    built = spec->build({req.nodes, req.integrator});
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+
+  solvers::Options options;
+  if (req.max_iterations >= 0) options.max_iterations = req.max_iterations;
+  options.verbosity = req.verbose ? 1 : 0;
+  options.log = req.json ? &std::cerr : &std::cout;  // stdout holds only the JSON object
+  const solvers::Result result = solver->solve(*built.problem, options);
+
+  const problems::Outputs outputs =
+      result.status == solvers::Status::InvalidProblem ? problems::Outputs{} : built.outputs(result.solution);
+  std::optional<double> measured, error;
+  if (built.reference && result.status != solvers::Status::InvalidProblem) {
+    measured = built.quantity(built.reference->quantity, result.solution);
+    error = built.reference->error(*measured);
+  }
+  const std::string solver_name = result.solver.empty() ? req.solver : result.solver;
+
+  if (!req.out.empty()) {
+    ocp::TrajectoryMetadata meta;
+    meta.problem = spec->name;
+    meta.solver = solver_name;
+    meta.integrator = built.integrator;
+    meta.status = solvers::toString(result.status);
+    meta.usable = result.usable();
+    meta.cost = result.cost;
+    meta.max_violation = result.max_violation;
+    meta.iterations = result.iterations;
+    meta.time_s = result.time_s;
+    for (const auto& [k, v] : built.units) meta.units[k] = v;
+    meta.outputs = outputs;
+    if (result.status == solvers::Status::InvalidProblem)
+      throw std::runtime_error("no trajectory to write to '" + req.out + "': " + result.message);
+    ocp::writeTrajectory(req.out, result.solution, meta);
+  }
+
+  if (req.json) {
+    json outs = json::object();
+    for (const auto& [k, v] : outputs) outs[k] = numberOrNull(v);
+    json doc = {{"problem", spec->name},
+                {"solver", solver_name},
+                {"integrator", built.integrator},
+                {"nodes", built.problem->N()},
+                {"status", solvers::toString(result.status)},
+                {"usable", result.usable()},
+                {"message", result.message},
+                {"cost", numberOrNull(result.cost)},
+                {"maximisation", built.maximisation},
+                {"max_violation", numberOrNull(result.max_violation)},
+                {"iterations", result.iterations},
+                {"time_s", result.time_s},
+                {"outputs", outs},
+                {"expected_feasible", built.feasible}};
+    if (built.reference) {
+      const problems::Reference& r = *built.reference;
+      doc["reference"] = {{"quantity", r.quantity}, {"value", r.value},         {"tolerance", r.tolerance},
+                          {"relative", r.relative}, {"source", r.source}};
+      doc["error"] = error ? numberOrNull(*error) : json(nullptr);
+      doc["within_tolerance"] = error ? json(r.accepts(*measured)) : json(nullptr);
+    }
+    doc["trajectory"] = req.out.empty() ? json(nullptr) : json(req.out);
+    printJson(doc);
+  } else {
+    std::ostream& o = std::cout;
+    auto row = [&](const std::string& key, const std::string& value) {
+      o << std::left << std::setw(15) << key << value << "\n";
+    };
+    row("problem", spec->name + " (N = " + std::to_string(built.problem->N()) + ", integrator " + built.integrator + ")");
+    row("solver", solver_name);
+    row("status", std::string(solvers::toString(result.status)) + (result.message.empty() ? "" : ": " + result.message));
+    row("cost", number(result.cost) + (built.maximisation ? " (the negative of the maximised objective)" : ""));
+    row("max violation", number(result.max_violation));
+    row("iterations", std::to_string(result.iterations));
+    row("time", number(result.time_s) + " s");
+    for (const auto& [k, v] : outputs) row(k, number(v));
+    if (built.reference && error) {
+      const problems::Reference& r = *built.reference;
+      row("reference", number(r.value) + " (" + r.quantity + "), " + (r.relative ? "relative " : "") + "error " +
+                           number(*error) + (r.accepts(*measured) ? " <= " : " > ") + number(r.tolerance));
+    }
+    if (!req.out.empty()) row("trajectory", req.out + " (+ .json)");
+    o << std::flush;
+  }
+  if (!result.usable())
+    throw NotSolvedError("'" + spec->name + "' with " + solver_name + " ended " + solvers::toString(result.status) +
+                         (result.message.empty() ? "" : ": " + result.message));
+}
+
+}  // namespace
+
+void addSolveCommand(CLI::App& app) {
+  auto req = std::make_shared<SolveRequest>();
+  CLI::App* solve = app.add_subcommand("solve", "Solve a named problem (see 'marmot list')");
+  solve->add_option("problem", req->problem, "Problem name (marmot list)")->required();
+  solve->add_option("--solver", req->solver, "ceres, nlopt, nlopt-<algorithm>, ipopt")->capture_default_str();
+  solve->add_option("--integrator", req->integrator,
+                    "rk4, euler, semi-implicit-euler, cvodes, cvodes-adams, arkode")
+      ->capture_default_str();
+  solve->add_option("--nodes", req->nodes, "Number of intervals N (default: the problem's)")
+      ->check(CLI::PositiveNumber);
+  solve->add_option("--out", req->out, "Write the trajectory: FILE (CSV) and FILE.json (docs/formats.md)");
+  solve->add_flag("--json", req->json, "Print one JSON object instead of text");
+  solve->add_flag("--verbose", req->verbose, "One log line per solver iteration (stderr with --json)");
+  solve->add_option("--max-iterations", req->max_iterations, "Iteration limit (default: the solver's)")
+      ->check(CLI::NonNegativeNumber);
+  solve->footer(
+      "Exit code: 0 converged, 3 solved but not usable (infeasible, iteration limit...; the report is\n"
+      "still printed), 2 wrong command line, 1 other failure. docs/formats.md describes the JSON and\n"
+      "the trajectory files.");
+  solve->callback([req] { runSolve(*req); });
+}
+
+}  // namespace marmot::cli

@@ -1,0 +1,88 @@
+#pragma once
+// Named optimal control problems with known optima: the test bed of the solvers and of
+// `marmot solve`. Each problem lives in its own file in problems/src and is listed in registry.cpp.
+//
+//   const auto& spec = marmot::problems::findProblem("cart-pole");
+//   marmot::problems::BuiltProblem built = spec.build({.nodes = 100, .integrator = "rk4"});
+//   auto result = marmot::solvers::makeSolver("ipopt")->solve(*built.problem, options);
+//   double height = built.outputs(result.solution).at(...);
+//
+// A maximisation (goddard: the final height) is solved as the minimisation of its negative: the
+// cost a solver reports is always the value minimised, and `outputs` carries the physical quantity.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "marmot/dynamics/integrator.hpp"
+#include "marmot/ocp/problem.hpp"
+#include "marmot/ocp/solution.hpp"
+
+namespace marmot::problems {
+
+struct ProblemSettings {
+  /// Number of intervals N (N + 1 nodes); 0 means the problem's default.
+  int nodes = 0;
+  /// "rk4", "euler", "semi-implicit-euler", "cvodes" (BDF), "cvodes-adams", "arkode" (DOPRI5).
+  std::string integrator = "rk4";
+};
+
+/// Named scalar read-outs of a solution, in a fixed order (e.g. final_time, final_height).
+using Outputs = std::vector<std::pair<std::string, double>>;
+
+/// A known optimum: `quantity` is "cost" or the name of an output.
+struct Reference {
+  std::string quantity;
+  double value = 0.0;
+  double tolerance = 0.0;  ///< on |value - reference| (relative: divided by |reference|)
+  bool relative = false;
+  std::string source;      ///< where the number comes from
+
+  double error(double measured) const;  ///< |measured - value| (/ |value| if relative)
+  bool accepts(double measured) const { return error(measured) <= tolerance; }
+};
+
+struct BuiltProblem {
+  /// Held by pointer: a Transcription keeps a reference to it.
+  std::shared_ptr<ocp::Problem> problem;
+  std::function<Outputs(const ocp::Solution&)> outputs;
+  std::optional<Reference> reference;
+  bool maximisation = false;  ///< the objective is maximised; the cost is its negative
+  bool feasible = true;       ///< false: built to be infeasible; a converged solve is a bug
+  /// Units of each variable (by name) and of each output, for trajectory files ("m", "rad", "N").
+  std::vector<std::pair<std::string, std::string>> units;
+  std::string integrator;     ///< the integrator name it was built with
+
+  /// The value of a reference quantity: the cost, or the output of that name (std::out_of_range if
+  /// there is none).
+  double quantity(const std::string& name, const ocp::Solution& s) const;
+};
+
+struct ProblemSpec {
+  std::string name;
+  std::string description;
+  int default_nodes = 50;
+  /// Throws std::invalid_argument naming the setting at fault (nodes < 1, unknown integrator, an
+  /// integrator the problem's state cannot use).
+  std::function<BuiltProblem(const ProblemSettings&)> builder;
+
+  /// builder(settings), with nodes = default_nodes when settings.nodes == 0.
+  BuiltProblem build(const ProblemSettings& settings = {}) const;
+};
+
+/// Every problem, in a fixed order.
+const std::vector<ProblemSpec>& problemSpecs();
+/// The problem of that name; std::invalid_argument listing the known names otherwise.
+const ProblemSpec& findProblem(const std::string& name);
+std::vector<std::string> problemNames();
+
+/// The integrator names accepted by ProblemSettings::integrator, in a fixed order.
+const std::vector<std::string>& integratorNames();
+/// The integrator of that name for `space` (semi-implicit Euler needs a second-order space, CVODES
+/// and ARKODE a Euclidean one). std::invalid_argument naming the integrator and why otherwise.
+std::shared_ptr<const Integrator> makeIntegrator(const std::string& name, const StateSpace& space);
+
+}  // namespace marmot::problems

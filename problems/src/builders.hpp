@@ -1,0 +1,28 @@
+#pragma once
+// The builders of the problems in registry.cpp, one per file, and what they share.
+#include <cmath>
+#include <string>
+
+#include "marmot/problems/problem_spec.hpp"
+
+namespace marmot::problems::detail {
+
+BuiltProblem buildDoubleIntegrator(const ProblemSettings& settings);
+BuiltProblem buildMinTimeDoubleIntegrator(const ProblemSettings& settings);
+BuiltProblem buildMinTimeInfeasible(const ProblemSettings& settings);
+BuiltProblem buildCartPole(const ProblemSettings& settings);
+BuiltProblem buildGoddard(const ProblemSettings& settings);
+
+/// The minimum-time double integrator with the final time bounded above by `max_final_time`
+/// (shared by min-time-double-integrator and min-time-infeasible).
+BuiltProblem buildMinTimeWithLimit(const ProblemSettings& settings, double max_final_time,
+                                          double final_time_guess);
+
+/// Throws std::invalid_argument "problem 'NAME': --nodes must be >= MIN, got N" style messages.
+void checkNodes(const std::string& problem, int nodes, int minimum = 1);
+
+/// The scalar of a functor argument (double or marmot::Jet): constants are written S(...).
+template <class V>
+using ScalarOf = typename std::decay_t<V>::Scalar;
+
+}  // namespace marmot::problems::detail

@@ -1,0 +1,93 @@
+// Every named problem solved by every backend of this build, with RK4 and CVODES, lands within its
+// reference's tolerance (NLopt on smaller grids: its SLSQP is dense); the infeasible one is never
+// reported converged. Each case prints one "RESULT" line (cost, error, iterations, time) for the
+// record; a failing case is a finding for the backend, not a tolerance to loosen.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "marmot/problems/problem_spec.hpp"
+#include "marmot/solvers/solver.hpp"
+
+namespace marmot::problems {
+namespace {
+
+struct SolveCase {
+  std::string problem, solver, integrator;
+  int nodes = 0;
+};
+
+std::vector<SolveCase> solveCases() {
+  const std::vector<std::string> available = solvers::solverNames();
+  auto has = [&](const std::string& s) { return std::find(available.begin(), available.end(), s) != available.end(); };
+  std::vector<SolveCase> cases;
+  for (const std::string integrator : {"rk4", "cvodes"}) {
+    for (const std::string solver : {"ceres", "ipopt"}) {
+      if (!has(solver)) continue;
+      cases.push_back({"double-integrator", solver, integrator, 50});
+      cases.push_back({"min-time-double-integrator", solver, integrator, 50});
+      cases.push_back({"cart-pole", solver, integrator, 100});
+      cases.push_back({"goddard", solver, integrator, 100});
+      cases.push_back({"min-time-infeasible", solver, integrator, 50});
+    }
+    if (has("nlopt")) {  // SLSQP: dense quasi-Newton, kept to a few hundred variables
+      cases.push_back({"double-integrator", "nlopt", integrator, 20});
+      cases.push_back({"min-time-double-integrator", "nlopt", integrator, 20});
+      cases.push_back({"cart-pole", "nlopt", integrator, 40});
+      cases.push_back({"goddard", "nlopt", integrator, 40});
+      cases.push_back({"min-time-infeasible", "nlopt", integrator, 20});
+    }
+  }
+  return cases;
+}
+
+void PrintTo(const SolveCase& c, std::ostream* os) {
+  *os << c.problem << " / " << c.solver << " / " << c.integrator << " / N = " << c.nodes;
+}
+
+std::string caseName(const ::testing::TestParamInfo<SolveCase>& info) {
+  std::string n = info.param.problem + "_" + info.param.solver + "_" + info.param.integrator + "_N" +
+                  std::to_string(info.param.nodes);
+  std::replace(n.begin(), n.end(), '-', '_');
+  return n;
+}
+
+class SolveNamedProblem : public ::testing::TestWithParam<SolveCase> {};
+
+TEST_P(SolveNamedProblem, ReachesTheReference) {
+  const SolveCase& c = GetParam();
+  const BuiltProblem built = findProblem(c.problem).build({c.nodes, c.integrator});
+  solvers::Options options;
+  options.max_time_s = 300;
+  const solvers::Result r = solvers::makeSolver(c.solver)->solve(*built.problem, options);
+
+  double measured = std::numeric_limits<double>::quiet_NaN(), error = measured;
+  if (built.reference && r.status != solvers::Status::InvalidProblem) {
+    measured = built.quantity(built.reference->quantity, r.solution);
+    error = built.reference->error(measured);
+  }
+  std::printf("RESULT | %s | %s | %s | N=%d | status=%s | cost=%.10g | %s=%.10g | error=%.3e | viol=%.2e | it=%d | "
+              "time=%.3fs\n",
+              c.problem.c_str(), r.solver.c_str(), c.integrator.c_str(), c.nodes, solvers::toString(r.status), r.cost,
+              built.reference ? built.reference->quantity.c_str() : "-", measured, error, r.max_violation,
+              r.iterations, r.time_s);
+
+  if (!built.feasible) {
+    EXPECT_NE(r.status, solvers::Status::Converged) << "an infeasible problem was reported converged: " << r.message;
+    EXPECT_FALSE(r.usable());
+    return;
+  }
+  EXPECT_EQ(r.status, solvers::Status::Converged) << r.message;
+  ASSERT_TRUE(built.reference.has_value());
+  EXPECT_LE(error, built.reference->tolerance)
+      << built.reference->quantity << " = " << measured << ", reference " << built.reference->value
+      << (built.reference->relative ? " (relative error)" : "");
+  EXPECT_LE(r.max_violation, options.constraint_tolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBackends, SolveNamedProblem, ::testing::ValuesIn(solveCases()), caseName);
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SolveNamedProblem);  // a build without any backend
+
+}  // namespace
+}  // namespace marmot::problems

@@ -1,0 +1,363 @@
+// Trajectory files (ocp/trajectory_io.hpp, docs/formats.md): a round trip keeps every double bit
+// for bit; writes are atomic (no temporary file remains, a failed write leaves the old file, an
+// unwritable place gives an error naming the file); corrupt files are refused one by one with an
+// error naming the file, line and column.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "marmot/ocp/trajectory_io.hpp"
+
+namespace marmot::ocp {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static int counter = 0;
+    path = fs::temp_directory_path() /
+           ("marmot_trajectory_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+  std::vector<std::string> entries() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(path)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+void spit(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+/// A state x (pos, vel), an input u (1), a single T and a parameter p, on N = 4 intervals, with
+/// doubles that do not print short.
+Solution sampleSolution() {
+  const int N = 4;
+  Solution s;
+  s.variable_names = {"x", "u", "final_time", "mass"};
+  s.variable_kinds = {VariableKind::State, VariableKind::Input, VariableKind::Single, VariableKind::Parameter};
+  s.component_names = {{"pos", "vel"}, {"acc"}, {"final_time"}, {"m"}};
+  s.values.resize(4);
+  for (int k = 0; k <= N; ++k) {
+    s.times.push_back(k / 3.0);
+    s.values[0].push_back(Eigen::Vector2d(std::sin(k + 0.1) / 7.0, k == 2 ? -0.0 : 1e-300 * k));
+    if (k < N) s.values[1].push_back(VecX<double>::Constant(1, k == 1 ? 123456789.123456789 : -1.0 / (k + 3)));
+    s.values[3].push_back(VecX<double>::Constant(1, 2.5 + k));
+  }
+  s.values[2].push_back(VecX<double>::Constant(1, 4.0 / 3.0));
+  s.cost = 0.1 + 0.2;
+  s.max_violation = 3.14e-9;
+  return s;
+}
+
+TrajectoryMetadata sampleMetadata() {
+  TrajectoryMetadata m;
+  m.problem = "double-integrator";
+  m.solver = "ipopt";
+  m.integrator = "rk4";
+  m.status = "converged";
+  m.usable = true;
+  m.cost = 0.1 + 0.2;
+  m.max_violation = 3.14e-9;
+  m.iterations = 17;
+  m.time_s = 0.0123;
+  m.units = {{"time", "s"}, {"x.pos", "m"}, {"x.vel", "m/s"}, {"final_time", "s"}};
+  m.outputs = {{"final_time", 4.0 / 3.0}, {"peak", 1e-7}};
+  return m;
+}
+
+TEST(TrajectoryIo, RoundTripKeepsEveryValueBitForBit) {
+  TempDir dir;
+  const std::string path = dir.file("run.csv");
+  const Solution s = sampleSolution();
+  writeTrajectory(path, s, sampleMetadata());
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"run.csv", "run.csv.json"}));
+
+  const std::string csv = slurp(path);
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header, "time,x.pos,x.vel,u.acc,final_time.final_time,mass.m");
+  // The last row leaves the input empty.
+  const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  EXPECT_NE(last.find(",,"), std::string::npos) << last;
+
+  const TrajectoryFile f = readTrajectory(path);
+  const Solution& r = f.solution;
+  EXPECT_EQ(r.variable_names, s.variable_names);
+  EXPECT_EQ(r.variable_kinds, s.variable_kinds);
+  EXPECT_EQ(r.component_names, s.component_names);
+  ASSERT_EQ(r.times.size(), s.times.size());
+  for (std::size_t k = 0; k < s.times.size(); ++k) EXPECT_EQ(r.times[k], s.times[k]);
+  for (std::size_t v = 0; v < s.values.size(); ++v) {
+    ASSERT_EQ(r.values[v].size(), s.values[v].size()) << s.variable_names[v];
+    for (std::size_t k = 0; k < s.values[v].size(); ++k)
+      for (int c = 0; c < s.values[v][k].size(); ++c) {
+        EXPECT_EQ(r.values[v][k][c], s.values[v][k][c]) << s.variable_names[v] << " node " << k;
+        EXPECT_EQ(std::signbit(r.values[v][k][c]), std::signbit(s.values[v][k][c]));
+      }
+  }
+  const TrajectoryMetadata m = sampleMetadata();
+  EXPECT_EQ(f.metadata.problem, m.problem);
+  EXPECT_EQ(f.metadata.solver, m.solver);
+  EXPECT_EQ(f.metadata.integrator, m.integrator);
+  EXPECT_EQ(f.metadata.status, m.status);
+  EXPECT_EQ(f.metadata.usable, m.usable);
+  EXPECT_EQ(f.metadata.cost, m.cost);
+  EXPECT_EQ(f.metadata.max_violation, m.max_violation);
+  EXPECT_EQ(f.metadata.iterations, m.iterations);
+  EXPECT_EQ(f.metadata.time_s, m.time_s);
+  EXPECT_EQ(f.metadata.units, m.units);
+  EXPECT_EQ(f.metadata.outputs, m.outputs);
+  EXPECT_EQ(r.cost, m.cost);
+  ASSERT_EQ(f.columns.size(), 6u);
+  EXPECT_EQ(f.columns[1].name, "x.pos");
+  EXPECT_EQ(f.columns[1].unit, "m");
+  EXPECT_EQ(f.columns[3].kind, "input");
+  EXPECT_EQ(f.columns[5].unit, "");
+}
+
+TEST(TrajectoryIo, NonFiniteValuesOfAFailedSolveRoundTrip) {
+  TempDir dir;
+  Solution s = sampleSolution();
+  s.values[0][3][1] = std::numeric_limits<double>::quiet_NaN();
+  s.values[1][0][0] = -std::numeric_limits<double>::infinity();
+  TrajectoryMetadata m = sampleMetadata();
+  m.status = "numerical_failure";
+  m.usable = false;
+  m.cost = std::numeric_limits<double>::quiet_NaN();
+  writeTrajectory(dir.file("bad.csv"), s, m);
+  const TrajectoryFile f = readTrajectory(dir.file("bad.csv"));
+  EXPECT_TRUE(std::isnan(f.solution.values[0][3][1]));
+  EXPECT_EQ(f.solution.values[1][0][0], -std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(f.metadata.cost));  // null in the sidecar
+  EXPECT_FALSE(f.metadata.usable);
+}
+
+TEST(TrajectoryIo, OverwritesAtomicallyAndLeavesNoTemporaryFile) {
+  TempDir dir;
+  const std::string path = dir.file("t.csv");
+  writeTrajectory(path, sampleSolution(), sampleMetadata());
+  Solution s2 = sampleSolution();
+  s2.values[0][0][0] = 42.0;
+  writeTrajectory(path, s2, sampleMetadata());
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"t.csv", "t.csv.json"}));
+  EXPECT_EQ(readTrajectory(path).solution.values[0][0][0], 42.0);
+}
+
+TEST(TrajectoryIo, UnwritablePlacesGiveAnErrorNamingTheFileAndLeaveNothing) {
+  TempDir dir;
+  // A directory that does not exist.
+  const std::string missing = dir.file("no/such/dir/t.csv");
+  try {
+    writeTrajectory(missing, sampleSolution(), sampleMetadata());
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+  }
+  // A "directory" that is a regular file.
+  spit(dir.file("plain"), "x");
+  EXPECT_THROW(writeTrajectory(dir.file("plain/t.csv"), sampleSolution(), sampleMetadata()), std::runtime_error);
+  // The name is taken by a directory: the temporary files are written, the rename fails, both
+  // temporary files are removed and nothing else is created.
+  fs::create_directories(dir.path / "taken.csv");
+  try {
+    writeTrajectory(dir.file("taken.csv"), sampleSolution(), sampleMetadata());
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("taken.csv"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"plain", "taken.csv"}));
+  // Unwritable by permission (only meaningful when not running as root, who may write anyway).
+  if (::geteuid() != 0) {
+    fs::create_directories(dir.path / "locked");
+    fs::permissions(dir.path / "locked", fs::perms::owner_read | fs::perms::owner_exec);
+    EXPECT_THROW(writeTrajectory(dir.file("locked/t.csv"), sampleSolution(), sampleMetadata()), std::runtime_error);
+    fs::permissions(dir.path / "locked", fs::perms::owner_all);
+    EXPECT_TRUE(fs::is_empty(dir.path / "locked"));
+  }
+}
+
+TEST(TrajectoryIo, RefusesSolutionsTheFormatCannotHold) {
+  TempDir dir;
+  Solution s = sampleSolution();
+  s.component_names[0][1] = "vel,ocity";
+  EXPECT_THROW(writeTrajectory(dir.file("a.csv"), s, sampleMetadata()), std::invalid_argument);
+  s = sampleSolution();
+  s.values[1].push_back(VecX<double>::Zero(1));  // an input on node N
+  EXPECT_THROW(writeTrajectory(dir.file("b.csv"), s, sampleMetadata()), std::invalid_argument);
+  s = sampleSolution();
+  s.values[0][2] = VecX<double>::Zero(3);
+  EXPECT_THROW(writeTrajectory(dir.file("c.csv"), s, sampleMetadata()), std::invalid_argument);
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+// --- corrupt files, one fault each ---------------------------------------------------------------
+
+class CorruptTrajectory : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path = dir.file("run.csv");
+    writeTrajectory(path, sampleSolution(), sampleMetadata());
+    csv = slurp(path);
+    sidecar = slurp(path + ".json");
+  }
+  /// The CSV's lines (without their line breaks).
+  std::vector<std::string> lines() const {
+    std::vector<std::string> out;
+    std::istringstream in(csv);
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+  }
+  void writeLines(const std::vector<std::string>& ls) {
+    std::string text;
+    for (const std::string& l : ls) text += l + "\n";
+    spit(path, text);
+  }
+  /// Field `column` (0-based) of line `line` (0-based) replaced by `value`.
+  void setField(int line, int column, const std::string& value) {
+    std::vector<std::string> ls = lines();
+    std::vector<std::string> fields;
+    std::stringstream ss(ls[line]);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    if (ls[line].back() == ',') fields.push_back("");
+    fields.at(column) = value;
+    std::string joined;
+    for (std::size_t i = 0; i < fields.size(); ++i) joined += (i ? "," : "") + fields[i];
+    ls[line] = joined;
+    writeLines(ls);
+  }
+  void expectRefused(const std::string& file, int line, int column, const std::string& words) {
+    try {
+      readTrajectory(path);
+      ADD_FAILURE() << "accepted a corrupt file (expected: " << words << ")";
+    } catch (const TrajectoryFormatError& e) {
+      EXPECT_EQ(e.file, file) << e.what();
+      EXPECT_EQ(e.line, line) << e.what();
+      EXPECT_EQ(e.column, column) << e.what();
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      const std::string prefix = file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+      EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
+    }
+  }
+  TempDir dir;
+  std::string path, csv, sidecar;
+};
+
+TEST_F(CorruptTrajectory, TheUntouchedPairReads) { EXPECT_NO_THROW(readTrajectory(path)); }
+TEST_F(CorruptTrajectory, MissingCsv) {
+  fs::remove(path);
+  expectRefused(path, 0, 0, "does not exist");
+}
+TEST_F(CorruptTrajectory, MissingSidecar) {
+  fs::remove(path + ".json");
+  expectRefused(path + ".json", 0, 0, "sidecar is missing");
+}
+TEST_F(CorruptTrajectory, SidecarNotJson) {
+  spit(path + ".json", sidecar.substr(0, sidecar.size() / 2));
+  try {
+    readTrajectory(path);
+    FAIL();
+  } catch (const TrajectoryFormatError& e) {
+    EXPECT_EQ(e.file, path + ".json");
+    EXPECT_GT(e.line, 1) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos) << e.what();
+  }
+}
+TEST_F(CorruptTrajectory, SidecarMissingKey) {
+  const std::size_t at = sidecar.find("\"nodes\"");
+  spit(path + ".json", sidecar.substr(0, at) + "\"nodez\"" + sidecar.substr(at + 7));
+  expectRefused(path + ".json", 0, 0, "no key 'nodes'");
+}
+TEST_F(CorruptTrajectory, SidecarOfAnotherFormat) {
+  const std::size_t at = sidecar.find("marmot-trajectory");
+  spit(path + ".json", sidecar.substr(0, at) + "something-else" + sidecar.substr(at + 17));
+  expectRefused(path + ".json", 0, 0, "'format'");
+}
+TEST_F(CorruptTrajectory, HeaderRenamedColumn) {
+  setField(0, 2, "x.speed");
+  expectRefused(path, 1, 3, "'x.speed', the sidecar says 'x.vel'");
+}
+TEST_F(CorruptTrajectory, HeaderMissingColumn) {
+  std::vector<std::string> ls = lines();
+  ls[0] = ls[0].substr(0, ls[0].rfind(','));
+  writeLines(ls);
+  expectRefused(path, 1, 0, "5 columns, the sidecar lists 6");
+}
+TEST_F(CorruptTrajectory, RowWithAnExtraField) {
+  std::vector<std::string> ls = lines();
+  ls[3] += ",1";
+  writeLines(ls);
+  expectRefused(path, 4, 0, "7 fields");
+}
+TEST_F(CorruptTrajectory, RowWithAMissingField) {
+  std::vector<std::string> ls = lines();
+  ls[2] = ls[2].substr(0, ls[2].rfind(','));
+  writeLines(ls);
+  expectRefused(path, 3, 0, "5 fields");
+}
+TEST_F(CorruptTrajectory, NonNumericEntry) {
+  setField(2, 2, "fast");
+  expectRefused(path, 3, 3, "'x.vel' holds 'fast', not a number");
+}
+TEST_F(CorruptTrajectory, NumberWithTrailingGarbage) {
+  setField(1, 1, "0.5m");
+  expectRefused(path, 2, 2, "not a number");
+}
+TEST_F(CorruptTrajectory, EmptyStateEntry) {
+  setField(3, 1, "");
+  expectRefused(path, 4, 2, "'x.pos' is empty");
+}
+TEST_F(CorruptTrajectory, EmptyInputBeforeTheLastNode) {
+  setField(2, 3, "");
+  expectRefused(path, 3, 4, "'u.acc' is empty");
+}
+TEST_F(CorruptTrajectory, InputOnTheLastNode) {
+  setField(5, 3, "1");
+  expectRefused(path, 6, 4, "last node");
+}
+TEST_F(CorruptTrajectory, TimeNotIncreasing) {
+  setField(3, 0, "0.1");
+  expectRefused(path, 4, 1, "does not increase");
+}
+TEST_F(CorruptTrajectory, SingleChangesBetweenRows) {
+  setField(4, 4, "7");
+  expectRefused(path, 5, 5, "single 'final_time.final_time' changes value");
+}
+TEST_F(CorruptTrajectory, MissingRow) {
+  std::vector<std::string> ls = lines();
+  ls.pop_back();
+  writeLines(ls);
+  expectRefused(path, 5, 0, "4 data rows");
+}
+TEST_F(CorruptTrajectory, TruncatedMidRow) {
+  spit(path, csv.substr(0, csv.size() - 5));
+  expectRefused(path, 6, 0, "no line break");
+}
+TEST_F(CorruptTrajectory, EditedValueBreaksTheChecksum) {
+  setField(2, 5, "99");  // a valid number: only the checksum can tell
+  expectRefused(path, 0, 0, "checksum");
+}
+TEST_F(CorruptTrajectory, EmptyFile) {
+  spit(path, "");
+  expectRefused(path, 1, 0, "empty");
+}
+
+}  // namespace
+}  // namespace marmot::ocp
