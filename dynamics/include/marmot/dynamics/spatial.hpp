@@ -8,8 +8,18 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <type_traits>
 
 namespace marmot {
+
+/// Scalar of a product of an A and a B (double with ceres::Jet gives the Jet). The mixed-scalar
+/// operations below let constant model data (double) act on variables (Jets) directly: a Jet times
+/// a double costs half a Jet times a Jet, and no Jet copy of the constant is built.
+template <class A, class B>
+using ProductScalar = typename Eigen::ScalarBinaryOpTraits<A, B>::ReturnType;
+/// T is another scalar than S (selects the mixed-scalar overloads).
+template <class T, class S>
+concept OtherScalar = !std::is_same_v<T, S>;
 
 template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
 template <class S> using Vec6 = Eigen::Matrix<S, 6, 1>;
@@ -132,6 +142,34 @@ struct SE3 {
   Force<S> actInv(const Force<S>& f) const {
     return Force<S>(R.transpose() * f.f, R.transpose() * (f.n - p.cross(f.f)));
   }
+
+  // The same operations with an operand of another scalar type (e.g. a double placement and Jets).
+  template <OtherScalar<S> T>
+  SE3<ProductScalar<S, T>> operator*(const SE3<T>& b) const {
+    return SE3<ProductScalar<S, T>>(R * b.R, R * b.p + p);
+  }
+  template <OtherScalar<S> T>
+  Vec3<ProductScalar<S, T>> act(const Vec3<T>& x) const {
+    return R * x + p;
+  }
+  template <OtherScalar<S> T>
+  Motion<ProductScalar<S, T>> act(const Motion<T>& m) const {
+    const Vec3<ProductScalar<S, T>> w = R * m.w;
+    return Motion<ProductScalar<S, T>>(R * m.v + p.cross(w), w);
+  }
+  template <OtherScalar<S> T>
+  Motion<ProductScalar<S, T>> actInv(const Motion<T>& m) const {
+    return Motion<ProductScalar<S, T>>(R.transpose() * (m.v - p.cross(m.w)), R.transpose() * m.w);
+  }
+  template <OtherScalar<S> T>
+  Force<ProductScalar<S, T>> act(const Force<T>& f) const {
+    const Vec3<ProductScalar<S, T>> lin = R * f.f;
+    return Force<ProductScalar<S, T>>(lin, R * f.n + p.cross(lin));
+  }
+  template <OtherScalar<S> T>
+  Force<ProductScalar<S, T>> actInv(const Force<T>& f) const {
+    return Force<ProductScalar<S, T>>(R.transpose() * f.f, R.transpose() * (f.n - p.cross(f.f)));
+  }
   /// 6x6 motion transform (adjoint): act(m) == toActionMatrix() * m.toVector().
   Mat6<S> toActionMatrix() const {
     Mat6<S> X;
@@ -162,6 +200,38 @@ struct Inertia {
   Force<S> operator*(const Motion<S>& m) const {
     Vec3<S> f = mass * (m.v - com.cross(m.w));
     return Force<S>(f, I * m.w + com.cross(f));
+  }
+  template <OtherScalar<S> T>
+  Force<ProductScalar<S, T>> operator*(const Motion<T>& m) const {
+    using P = ProductScalar<S, T>;
+    const Vec3<P> f = mass * (m.v - com.cross(m.w));
+    return Force<P>(f, I * m.w + com.cross(f));
+  }
+  /// matrix() of transformedBy(aMb), for aMb of any scalar: the mass stays an S, the rotated
+  /// inertia is computed once per symmetric pair, and no skew-matrix products are formed.
+  template <class T>
+  Mat6<ProductScalar<S, T>> matrixIn(const SE3<T>& aMb) const {
+    using P = ProductScalar<S, T>;
+    const Vec3<P> c = aMb.R * com + aMb.p;
+    const Vec3<P> mc = mass * c;
+    const Mat3<P> RI = aMb.R * I;
+    Mat6<P> M;
+    // Rotational block about the origin: R I R^T - m [c]^2 = R I R^T + m (|c|^2 1 - c c^T).
+    const P mcc = mc.dot(c);
+    for (int r = 0; r < 3; ++r)
+      for (int k = r; k < 3; ++k) {
+        P x = RI.row(r).dot(aMb.R.row(k)) - mc[r] * c[k];
+        if (r == k) x += mcc;
+        M(3 + r, 3 + k) = x;
+        M(3 + k, 3 + r) = x;
+      }
+    M.template topLeftCorner<3, 3>().setZero();
+    M(0, 0) = M(1, 1) = M(2, 2) = P(mass);
+    // Coupling blocks: -m [c] (top right) and m [c] (bottom left).
+    M(0, 3) = M(1, 4) = M(2, 5) = M(3, 0) = M(4, 1) = M(5, 2) = P(0);
+    M(0, 4) = mc.z(), M(0, 5) = -mc.y(), M(1, 3) = -mc.z(), M(1, 5) = mc.x(), M(2, 3) = mc.y(), M(2, 4) = -mc.x();
+    M(3, 1) = -mc.z(), M(3, 2) = mc.y(), M(4, 0) = mc.z(), M(4, 2) = -mc.x(), M(5, 0) = -mc.y(), M(5, 1) = mc.x();
+    return M;
   }
   /// The same body seen from frame a when this is expressed in frame b (aMb).
   Inertia transformedBy(const SE3<S>& aMb) const {

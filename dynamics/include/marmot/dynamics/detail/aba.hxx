@@ -42,22 +42,26 @@ const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVec
   for (JointIndex i = 1; i < n; ++i) {
     const Joint& j = model.joints[i];
     const JointIndex p = j.parent;
-    data.liMi[i] = detail::jointPlacement<S>(j, q);
-    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+    detail::jointPlacements<S>(j, q, p > 0 ? &data.oMi[p] : nullptr, data.liMi[i], data.oMi[i]);
     const SE3<S>& oMi = data.oMi[i];
     Motion<S> ovJ;  // world twist of the joint itself, S qd
     if (j.type == JointType::FreeFlyer) {
       ovJ = oMi.act(detail::jointTwist<S>(j, v));
     } else {
-      const Motion<S> oS = oMi.act(j.subspace().template cast<S>());
+      const Motion<S> oS = detail::worldSubspace(j, oMi);
       data.J.col(j.idx_v) = oS.toVector();
       ovJ = oS * v[j.idx_v];
     }
     data.ov[i] = data.ov[p] + ovJ;
     data.oc[i] = data.ov[i].cross(ovJ);
-    const Inertia<S> oI = model.bodies[i].template cast<S>().transformedBy(oMi);
-    data.Ia[i] = oI.matrix();
-    data.pa[i] = data.ov[i].crossForce(oI * data.ov[i]);
+    const Inertia<double>& body = model.bodies[i];
+    const Mat6<S>& Ia = data.Ia[i] = body.matrixIn(oMi);
+    // World momentum Ia ov from the blocks of Ia: m 1, -m [c], m [c], C (c the world centre).
+    const Vec3<S> mc(Ia(1, 5), Ia(2, 3), Ia(0, 4));
+    const Motion<S>& ov = data.ov[i];
+    const Vec3<S> hf = body.mass * ov.v - mc.cross(ov.w);
+    const Force<S> h(hf, mc.cross(ov.v) + Ia.template bottomRightCorner<3, 3>() * ov.w);
+    data.pa[i] = ov.crossForce(h);
   }
   if (!fext.empty()) {
     detail::gatherExternalWrenches(model, data, fext, "aba");
@@ -83,7 +87,11 @@ const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVec
     if (p > 0) {
       const Vec6<S> UDinv = data.U[i] * data.Dinv[i];
       Mat6<S>& Ia = data.Ia[i];
-      Ia.noalias() -= UDinv * data.U[i].transpose();
+      for (int r = 0; r < 6; ++r)  // Ia -= UDinv U^T, which is symmetric
+        for (int k = r; k < 6; ++k) {
+          Ia(r, k) -= UDinv[r] * data.U[i][k];
+          if (k != r) Ia(k, r) = Ia(r, k);
+        }
       data.Ia[p] += Ia;
       data.pa[p] += Force<S>::fromVector(Ia * data.oc[i].toVector() + UDinv * data.u[i][0]) + data.pa[i];
     }

@@ -12,7 +12,7 @@ S accumulateSubtrees(const Model& model, Data<S>& data) {
   for (JointIndex i = 1; i < model.njoints(); ++i) {
     const Inertia<double>& b = model.bodies[i];
     data.subtree_mass[i] = S(b.mass);
-    data.subtree_mc[i] = S(b.mass) * data.oMi[i].act(b.com.template cast<S>());
+    data.subtree_mc[i] = b.mass * data.oMi[i].act(b.com);
   }
   S total = S(0);
   Vec3<S> mc = Vec3<S>::Zero();
@@ -48,8 +48,7 @@ const Vec3<S>& centerOfMass(const Model& model, Data<S>& data, ConstVecRef<S> q,
   Vec3<S> mv = Vec3<S>::Zero();
   for (JointIndex i = 1; i < model.njoints(); ++i) {
     const Inertia<double>& b = model.bodies[i];
-    const Vec3<S> c = b.com.template cast<S>();
-    mv += S(b.mass) * (data.oMi[i].R * (data.v[i].v + data.v[i].w.cross(c)));
+    mv += b.mass * (data.oMi[i].R * (data.v[i].v + data.v[i].w.cross(b.com)));
   }
   data.vcom = mv / total;
   return data.com;

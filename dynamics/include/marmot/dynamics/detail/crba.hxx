@@ -13,7 +13,7 @@ const MatX<S>& crba(const Model& model, Data<S>& data, ConstVecRef<S> q) {
   detail::checkQ("crba", model, q);
   forwardKinematics<S>(model, data, q);
   for (JointIndex i = 1; i < model.njoints(); ++i) {
-    data.Ia[i] = model.bodies[i].template cast<S>().transformedBy(data.oMi[i]).matrix();
+    data.Ia[i] = model.bodies[i].matrixIn(data.oMi[i]);
     detail::writeJointColumns(model.joints[i], data.oMi[i], data.J);
   }
   for (JointIndex i = model.njoints() - 1; i > 0; --i) {

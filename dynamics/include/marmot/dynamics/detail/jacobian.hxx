@@ -13,8 +13,7 @@ void writeJointColumns(const Joint& j, const SE3<S>& oMi, Jac& J) {
   if (j.type == JointType::FreeFlyer) {
     J.template middleCols<6>(j.idx_v) = oMi.toActionMatrix();
   } else if (j.nv == 1) {
-    const Motion<S> s = j.subspace().template cast<S>();
-    J.col(j.idx_v) = oMi.act(s).toVector();
+    J.col(j.idx_v) = worldSubspace(j, oMi).toVector();
   }
 }
 }  // namespace detail
@@ -35,7 +34,7 @@ void frameJacobian(const Model& model, const Data<S>& data, FrameIndex frame, Re
     detail::throwSizeError("frameJacobian", "J (columns)", J.cols(), model.nv, "model.nv");
   J.setZero();
   const Frame& fr = model.frames[frame];
-  const SE3<S> oMf = data.oMi[fr.parent_joint] * fr.placement.template cast<S>();
+  const SE3<S> oMf = data.oMi[fr.parent_joint] * fr.placement;
   for (JointIndex k : model.supports[fr.parent_joint]) {
     const Joint& jk = model.joints[k];
     for (int c = jk.idx_v; c < jk.idx_v + jk.nv; ++c) {
@@ -63,7 +62,7 @@ Motion<S> frameJdotV(const Model& model, const Data<S>& data, FrameIndex frame, 
   // Acceleration of the joints on the support path when the joint accelerations are zero.
   Motion<S> a0 = Motion<S>::Zero();
   for (JointIndex k : model.supports[fr.parent_joint]) a0 = data.liMi[k].actInv(a0) + data.c[k];
-  const SE3<S> iMf = fr.placement.template cast<S>();
+  const SE3<double>& iMf = fr.placement;
   const SE3<S> oMf = data.oMi[fr.parent_joint] * iMf;
   const Motion<S> af = iMf.actInv(a0);
   switch (rf) {

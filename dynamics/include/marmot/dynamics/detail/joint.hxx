@@ -2,6 +2,7 @@
 // Joint models: placement of a joint frame relative to its parent for a given q, and joint twists.
 
 #include <cmath>
+#include <type_traits>
 
 #include "marmot/dynamics/model.hpp"
 #include "marmot/dynamics/scalar.hpp"
@@ -23,29 +24,47 @@ Mat3<S> quaternionToRotation(const S& x, const S& y, const S& z, const S& w) {
   return R;
 }
 
-/// parentMjoint(q) for joint j.
+/// Index of the coordinate axis (0, 1, 2) a 1-DoF joint's axis is equal to up to sign, or -1.
+inline int coordinateAxis(const Joint& j) {
+  for (int k = 0; k < 3; ++k)
+    if (j.axis[k] == 1.0 || j.axis[k] == -1.0) return k;
+  return -1;
+}
+
+/// R with columns i1 = (k+1)%3 and i2 = (k+2)%3 turned by the angle whose cosine is c and sine s:
+/// R * rotation about coordinate axis k. R may be of another scalar than c and s.
+template <class S, class RS>
+Mat3<S> rotateColumns(const Mat3<RS>& R, int k, const S& c, const S& s) {
+  const int i1 = (k + 1) % 3, i2 = (k + 2) % 3;
+  Mat3<S> out;
+  out.col(k) = R.col(k).template cast<S>();
+  out.col(i1) = c * R.col(i1) + s * R.col(i2);
+  out.col(i2) = c * R.col(i2) - s * R.col(i1);
+  return out;
+}
+
+/// parentMjoint(q) for joint j. The constant placement stays in double: products with it are
+/// Jet-times-double products when S is a Jet.
 template <class S>
 SE3<S> jointPlacement(const Joint& j, ConstVecRef<S> q) {
-  const SE3<S> X = j.placement.template cast<S>();
+  const SE3<double>& X = j.placement;
   switch (j.type) {
     case JointType::Revolute: {
       // Most joints turn about a coordinate axis: rotate two columns of X.R instead of a full product.
-      const Vec3<double>& a = j.axis;
-      for (int k = 0; k < 3; ++k) {
-        if (a[k] != 1.0 && a[k] != -1.0) continue;
+      const int k = coordinateAxis(j);
+      if (k >= 0) {
         using std::cos;
         using std::sin;
-        const S c = cos(q[j.idx_q]), s = a[k] * sin(q[j.idx_q]);
-        const int i1 = (k + 1) % 3, i2 = (k + 2) % 3;
-        SE3<S> out(X.R, X.p);
-        out.R.col(i1) = c * X.R.col(i1) + s * X.R.col(i2);
-        out.R.col(i2) = c * X.R.col(i2) - s * X.R.col(i1);
-        return out;
+        const S c = cos(q[j.idx_q]), s = j.axis[k] * sin(q[j.idx_q]);
+        return SE3<S>(rotateColumns<S>(X.R, k, c, s), X.p.template cast<S>());
       }
-      return SE3<S>(X.R * axisAngle<S>(j.axis, q[j.idx_q]), X.p);
+      return SE3<S>(X.R * axisAngle<S>(j.axis, q[j.idx_q]), X.p.template cast<S>());
     }
-    case JointType::Prismatic:
-      return SE3<S>(X.R, X.p + X.R * (j.axis.template cast<S>() * q[j.idx_q]));
+    case JointType::Prismatic: {
+      Vec3<S> p = (X.R * j.axis) * q[j.idx_q];
+      p += X.p;
+      return SE3<S>(X.R.template cast<S>(), p);
+    }
     case JointType::FreeFlyer: {
       const int i = j.idx_q;
       const SE3<S> M(quaternionToRotation<S>(q[i + 3], q[i + 4], q[i + 5], q[i + 6]),
@@ -55,7 +74,35 @@ SE3<S> jointPlacement(const Joint& j, ConstVecRef<S> q) {
     case JointType::Universe:
       break;
   }
-  return X;
+  return X.template cast<S>();
+}
+
+/// liMi = parentMjoint(q) and oMi = oMp * liMi for joint j (oMp: the parent's world placement, or
+/// null below the universe). For a coordinate-axis revolute joint oMi is formed as (oMp * X) * rot:
+/// the full rotation product is then with the constant X (Jet times double), and the joint rotation
+/// touches two columns only.
+template <class S>
+void jointPlacements(const Joint& j, ConstVecRef<S> q, const SE3<S>* oMp, SE3<S>& liMi, SE3<S>& oMi) {
+  // In double the plain product is cheaper (no Jet-times-Jet product to save).
+  const int k = j.type == JointType::Revolute && !std::is_same_v<S, double> ? coordinateAxis(j) : -1;
+  if (k < 0) {
+    liMi = jointPlacement<S>(j, q);
+    oMi = oMp ? *oMp * liMi : liMi;
+    return;
+  }
+  using std::cos;
+  using std::sin;
+  const SE3<double>& X = j.placement;
+  const S c = cos(q[j.idx_q]), s = j.axis[k] * sin(q[j.idx_q]);
+  liMi.R = rotateColumns<S>(X.R, k, c, s);
+  liMi.p = X.p.template cast<S>();
+  if (!oMp) {
+    oMi = liMi;
+    return;
+  }
+  const SE3<S> oMX = *oMp * X;
+  oMi.R = rotateColumns<S>(oMX.R, k, c, s);
+  oMi.p = oMX.p;
 }
 
 /// Twist of joint j relative to its parent, in the joint frame: S(q) qdot.
@@ -63,9 +110,9 @@ template <class S>
 Motion<S> jointTwist(const Joint& j, ConstVecRef<S> v) {
   switch (j.type) {
     case JointType::Revolute:
-      return Motion<S>(Vec3<S>::Zero(), j.axis.template cast<S>() * v[j.idx_v]);
+      return Motion<S>(Vec3<S>::Zero(), j.axis * v[j.idx_v]);
     case JointType::Prismatic:
-      return Motion<S>(j.axis.template cast<S>() * v[j.idx_v], Vec3<S>::Zero());
+      return Motion<S>(j.axis * v[j.idx_v], Vec3<S>::Zero());
     case JointType::FreeFlyer:
       return Motion<S>(v.template segment<3>(j.idx_v), v.template segment<3>(j.idx_v + 3));
     case JointType::Universe:
@@ -74,15 +121,26 @@ Motion<S> jointTwist(const Joint& j, ConstVecRef<S> v) {
   return Motion<S>::Zero();
 }
 
+/// World motion subspace of a 1-DoF joint: oMi.act(j.subspace()) without the products with its zeros.
+template <class S>
+Motion<S> worldSubspace(const Joint& j, const SE3<S>& oMi) {
+  if (j.type == JointType::Prismatic) return Motion<S>(oMi.R * j.axis, Vec3<S>::Zero());
+  const int k = coordinateAxis(j);
+  const Vec3<S> w = k >= 0 ? Vec3<S>(j.axis[k] * oMi.R.col(k)) : Vec3<S>(oMi.R * j.axis);
+  return Motion<S>(oMi.p.cross(w), w);
+}
+
 /// S^T f for joint j, written to out[j.idx_v ...].
 template <class S, class Out>
 void projectForce(const Joint& j, const Force<S>& f, Out& out) {
   switch (j.type) {
-    case JointType::Revolute:
-      out[j.idx_v] = j.axis.template cast<S>().dot(f.n);
+    case JointType::Revolute: {
+      const int k = coordinateAxis(j);
+      out[j.idx_v] = k >= 0 ? j.axis[k] * f.n[k] : j.axis.dot(f.n);
       break;
+    }
     case JointType::Prismatic:
-      out[j.idx_v] = j.axis.template cast<S>().dot(f.f);
+      out[j.idx_v] = j.axis.dot(f.f);
       break;
     case JointType::FreeFlyer:
       out.template segment<3>(j.idx_v) = f.f;

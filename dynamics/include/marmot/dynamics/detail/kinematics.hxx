@@ -11,8 +11,7 @@ void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q) {
   detail::checkQ("forwardKinematics", model, q);
   for (JointIndex i = 1; i < model.njoints(); ++i) {
     const Joint& j = model.joints[i];
-    data.liMi[i] = detail::jointPlacement<S>(j, q);
-    data.oMi[i] = j.parent > 0 ? data.oMi[j.parent] * data.liMi[i] : data.liMi[i];
+    detail::jointPlacements<S>(j, q, j.parent > 0 ? &data.oMi[j.parent] : nullptr, data.liMi[i], data.oMi[i]);
   }
 }
 
@@ -23,15 +22,9 @@ void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q, Cons
   detail::checkV("forwardKinematics", "v", model, v);
   for (JointIndex i = 1; i < model.njoints(); ++i) {
     const Joint& j = model.joints[i];
-    data.liMi[i] = detail::jointPlacement<S>(j, q);
+    detail::jointPlacements<S>(j, q, j.parent > 0 ? &data.oMi[j.parent] : nullptr, data.liMi[i], data.oMi[i]);
     const Motion<S> vJ = detail::jointTwist<S>(j, v);
-    if (j.parent > 0) {
-      data.oMi[i] = data.oMi[j.parent] * data.liMi[i];
-      data.v[i] = data.liMi[i].actInv(data.v[j.parent]) + vJ;
-    } else {
-      data.oMi[i] = data.liMi[i];
-      data.v[i] = vJ;
-    }
+    data.v[i] = j.parent > 0 ? data.liMi[i].actInv(data.v[j.parent]) + vJ : vJ;
     data.c[i] = data.v[i].cross(vJ);
   }
 }
@@ -58,7 +51,7 @@ SE3<S> framePlacement(const Model& model, const Data<S>& data, FrameIndex frame)
   detail::checkData("framePlacement", model, data);
   detail::checkFrame("framePlacement", model, frame);
   const Frame& fr = model.frames[frame];
-  return data.oMi[fr.parent_joint] * fr.placement.template cast<S>();
+  return data.oMi[fr.parent_joint] * fr.placement;
 }
 
 namespace detail {
@@ -82,7 +75,7 @@ Motion<S> frameVelocity(const Model& model, const Data<S>& data, FrameIndex fram
   detail::checkData("frameVelocity", model, data);
   detail::checkFrame("frameVelocity", model, frame);
   const Frame& fr = model.frames[frame];
-  const SE3<S> iMf = fr.placement.template cast<S>();
+  const SE3<double>& iMf = fr.placement;
   return detail::expressFrameMotion(data.oMi[fr.parent_joint] * iMf, iMf.actInv(data.v[fr.parent_joint]), rf);
 }
 
@@ -92,7 +85,7 @@ Motion<S> frameAcceleration(const Model& model, const Data<S>& data, FrameIndex 
   detail::checkData("frameAcceleration", model, data);
   detail::checkFrame("frameAcceleration", model, frame);
   const Frame& fr = model.frames[frame];
-  const SE3<S> iMf = fr.placement.template cast<S>();
+  const SE3<double>& iMf = fr.placement;
   return detail::expressFrameMotion(data.oMi[fr.parent_joint] * iMf, iMf.actInv(data.a[fr.parent_joint]), rf);
 }
 
@@ -102,7 +95,7 @@ Motion<S> frameClassicalAcceleration(const Model& model, const Data<S>& data, Fr
   detail::checkData("frameClassicalAcceleration", model, data);
   detail::checkFrame("frameClassicalAcceleration", model, frame);
   const Frame& fr = model.frames[frame];
-  const SE3<S> iMf = fr.placement.template cast<S>();
+  const SE3<double>& iMf = fr.placement;
   const Motion<S> vf = iMf.actInv(data.v[fr.parent_joint]);
   Motion<S> af = iMf.actInv(data.a[fr.parent_joint]);
   af.v += vf.w.cross(vf.v);

@@ -20,7 +20,7 @@ void gatherExternalWrenches(const Model& model, Data<S>& data, std::span<const F
         throw std::invalid_argument(std::string(algorithm) + ": external wrench on frame '" +
                                     model.frames[w.frame].name + "' is not finite");
     const Frame& fr = model.frames[w.frame];
-    const SE3<S> iMf = fr.placement.template cast<S>();
+    const SE3<double>& iMf = fr.placement;
     Force<S> in_joint;
     switch (w.reference) {
       case ReferenceFrame::Local:
@@ -47,10 +47,9 @@ void rneaPass(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S
   for (JointIndex i = 1; i < model.njoints(); ++i) {
     const Joint& j = model.joints[i];
     const JointIndex p = j.parent;
-    data.liMi[i] = jointPlacement<S>(j, q);
-    data.oMi[i] = p > 0 ? data.oMi[p] * data.liMi[i] : data.liMi[i];
+    jointPlacements<S>(j, q, p > 0 ? &data.oMi[p] : nullptr, data.liMi[i], data.oMi[i]);
     data.a_gf[i] = data.liMi[i].actInv(data.a_gf[p]);
-    const Inertia<S> I = model.bodies[i].template cast<S>();
+    const Inertia<double>& I = model.bodies[i];
     if constexpr (kVelocity) {
       const Motion<S> vJ = jointTwist<S>(j, v);
       data.v[i] = p > 0 ? data.liMi[i].actInv(data.v[p]) + vJ : vJ;
