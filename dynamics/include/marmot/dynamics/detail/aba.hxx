@@ -27,16 +27,10 @@ inline double singularInertiaTolerance(const Model& model) {
 //   qdd = (u - U^T (a_p + c_i)) / D
 // A free-flyer (S = the adjoint of oMi, invertible) transmits any wrench: its body satisfies
 // Ia a_i + pa = oMi.act(tau), and its parent sees the wrench oMi.act(tau) with no inertia.
+namespace detail {
 template <class S>
-const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v,
-                   ConstVecRef<S> tau, std::span<const FrameWrench<S>> fext) {
-  detail::checkData("aba", model, data);
-  detail::checkQ("aba", model, q);
-  detail::checkV("aba", "v", model, v);
-  detail::checkV("aba", "tau", model, tau);
-  const double tol = detail::singularInertiaTolerance(model);
+MARMOT_DETAIL_PASS void abaForwardPass(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v) {
   const int n = model.njoints();
-
   // Pass 1, root to leaves: placements, world twists, subspaces, bias forces.
   data.ov[0] = Motion<S>::Zero();
   for (JointIndex i = 1; i < n; ++i) {
@@ -63,11 +57,12 @@ const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVec
     const Force<S> h(hf, mc.cross(ov.v) + Ia.template bottomRightCorner<3, 3>() * ov.w);
     data.pa[i] = ov.crossForce(h);
   }
-  if (!fext.empty()) {
-    detail::gatherExternalWrenches(model, data, fext, "aba");
-    for (JointIndex i = 1; i < n; ++i) data.pa[i] -= data.oMi[i].act(data.fext[i]);
-  }
+}
 
+template <class S>
+MARMOT_DETAIL_PASS void abaBackwardPass(const Model& model, Data<S>& data, ConstVecRef<S> tau) {
+  const double tol = detail::singularInertiaTolerance(model);
+  const int n = model.njoints();
   // Pass 2, leaves to root: articulated inertias and bias forces.
   for (JointIndex i = n - 1; i > 0; --i) {
     const Joint& j = model.joints[i];
@@ -96,7 +91,11 @@ const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVec
       data.pa[p] += Force<S>::fromVector(Ia * data.oc[i].toVector() + UDinv * data.u[i][0]) + data.pa[i];
     }
   }
+}
 
+template <class S>
+MARMOT_DETAIL_PASS void abaAccelerationPass(const Model& model, Data<S>& data) {
+  const int n = model.njoints();
   // Pass 3, root to leaves: accelerations.
   data.oa[0] = Motion<S>(-model.gravity.template cast<S>(), Vec3<S>::Zero());
   for (JointIndex i = 1; i < n; ++i) {
@@ -114,6 +113,24 @@ const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVec
     data.ddq[j.idx_v] = ddq;
     data.oa[i] = a_parent + Motion<S>::fromVector(data.J.col(j.idx_v)) * ddq;
   }
+}
+}  // namespace detail
+
+template <class S>
+const VecX<S>& aba(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v,
+                   ConstVecRef<S> tau, std::span<const FrameWrench<S>> fext) {
+  detail::checkData("aba", model, data);
+  detail::checkQ("aba", model, q);
+  detail::checkV("aba", "v", model, v);
+  detail::checkV("aba", "tau", model, tau);
+  const int n = model.njoints();
+  detail::abaForwardPass<S>(model, data, q, v);
+  if (!fext.empty()) {
+    detail::gatherExternalWrenches(model, data, fext, "aba");
+    for (JointIndex i = 1; i < n; ++i) data.pa[i] -= data.oMi[i].act(data.fext[i]);
+  }
+  detail::abaBackwardPass<S>(model, data, tau);
+  detail::abaAccelerationPass<S>(model, data);
   return data.ddq;
 }
 

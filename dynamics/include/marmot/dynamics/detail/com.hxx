@@ -35,14 +35,14 @@ S accumulateSubtrees(const Model& model, Data<S>& data) {
 }  // namespace detail
 
 template <class S>
-const Vec3<S>& centerOfMass(const Model& model, Data<S>& data, ConstVecRef<S> q) {
+MARMOT_DETAIL_FLATTEN const Vec3<S>& centerOfMass(const Model& model, Data<S>& data, ConstVecRef<S> q) {
   forwardKinematics<S>(model, data, q);
   detail::accumulateSubtrees(model, data);
   return data.com;
 }
 
 template <class S>
-const Vec3<S>& centerOfMass(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v) {
+MARMOT_DETAIL_FLATTEN const Vec3<S>& centerOfMass(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v) {
   forwardKinematics<S>(model, data, q, v);
   const S total = detail::accumulateSubtrees(model, data);
   Vec3<S> mv = Vec3<S>::Zero();
@@ -55,7 +55,7 @@ const Vec3<S>& centerOfMass(const Model& model, Data<S>& data, ConstVecRef<S> q,
 }
 
 template <class S>
-const Mat3X<S>& jacobianCenterOfMass(const Model& model, Data<S>& data, ConstVecRef<S> q) {
+MARMOT_DETAIL_FLATTEN const Mat3X<S>& jacobianCenterOfMass(const Model& model, Data<S>& data, ConstVecRef<S> q) {
   computeJointJacobians<S>(model, data, q);
   const S total = detail::accumulateSubtrees(model, data);
   for (JointIndex i = 1; i < model.njoints(); ++i) {

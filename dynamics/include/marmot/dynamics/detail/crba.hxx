@@ -7,11 +7,10 @@ namespace marmot {
 
 // World-frame CRBA: composite inertias Ic_i (world) accumulated leaf to root, then
 // M(c', c) = J_c'^T Ic_i J_c for every column c of joint i and c' of its ancestors.
+namespace detail {
+/// CRBA after forward kinematics.
 template <class S>
-const MatX<S>& crba(const Model& model, Data<S>& data, ConstVecRef<S> q) {
-  detail::checkData("crba", model, data);
-  detail::checkQ("crba", model, q);
-  forwardKinematics<S>(model, data, q);
+MARMOT_DETAIL_PASS void crbaPass(const Model& model, Data<S>& data) {
   for (JointIndex i = 1; i < model.njoints(); ++i) {
     data.Ia[i] = model.bodies[i].matrixIn(data.oMi[i]);
     detail::writeJointColumns(model.joints[i], data.oMi[i], data.J);
@@ -29,6 +28,15 @@ const MatX<S>& crba(const Model& model, Data<S>& data, ConstVecRef<S> q) {
     }
   }
   data.M.template triangularView<Eigen::StrictlyLower>() = data.M.transpose();
+}
+}  // namespace detail
+
+template <class S>
+const MatX<S>& crba(const Model& model, Data<S>& data, ConstVecRef<S> q) {
+  detail::checkData("crba", model, data);
+  detail::checkQ("crba", model, q);
+  forwardKinematics<S>(model, data, q);
+  detail::crbaPass(model, data);
   return data.M;
 }
 

@@ -16,17 +16,21 @@ void writeJointColumns(const Joint& j, const SE3<S>& oMi, Jac& J) {
     J.col(j.idx_v) = worldSubspace(j, oMi).toVector();
   }
 }
+
+template <class S>
+MARMOT_DETAIL_PASS void writeAllJointColumns(const Model& model, Data<S>& data) {
+  for (JointIndex i = 1; i < model.njoints(); ++i) writeJointColumns(model.joints[i], data.oMi[i], data.J);
+}
 }  // namespace detail
 
 template <class S>
 void computeJointJacobians(const Model& model, Data<S>& data, ConstVecRef<S> q) {
   forwardKinematics<S>(model, data, q);
-  for (JointIndex i = 1; i < model.njoints(); ++i)
-    detail::writeJointColumns(model.joints[i], data.oMi[i], data.J);
+  detail::writeAllJointColumns(model, data);
 }
 
 template <class S>
-void frameJacobian(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf,
+MARMOT_DETAIL_FLATTEN void frameJacobian(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf,
                    Mat6XRef<S> J) {
   detail::checkData("frameJacobian", model, data);
   detail::checkFrame("frameJacobian", model, frame);
@@ -55,7 +59,7 @@ void frameJacobian(const Model& model, const Data<S>& data, FrameIndex frame, Re
 }
 
 template <class S>
-Motion<S> frameJdotV(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf) {
+MARMOT_DETAIL_FLATTEN Motion<S> frameJdotV(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf) {
   detail::checkData("frameJdotV", model, data);
   detail::checkFrame("frameJdotV", model, frame);
   const Frame& fr = model.frames[frame];

@@ -7,6 +7,20 @@
 #include "marmot/dynamics/model.hpp"
 #include "marmot/dynamics/scalar.hpp"
 
+// GCC stops inlining once a translation unit has grown by --param inline-unit-growth (40%). The Jet
+// instantiation reaches that limit early, after which every Jet operation inside Eigen expressions
+// becomes an out-of-line call (2.5-3.5x the instructions). The kernels are therefore flattened:
+// everything they call is inlined into them, whatever the unit's growth. A flattened function may
+// still grow by only --param large-function-growth (100%), so big kernels are split into passes
+// (MARMOT_DETAIL_PASS: flattened, and kept out of line so that their callers stay small).
+#if defined(__GNUC__) && !defined(__clang__)
+#define MARMOT_DETAIL_FLATTEN [[gnu::flatten]]
+#define MARMOT_DETAIL_PASS [[gnu::flatten, gnu::noinline]]
+#else
+#define MARMOT_DETAIL_FLATTEN
+#define MARMOT_DETAIL_PASS
+#endif
+
 namespace marmot::detail {
 
 /// Rotation of a (not necessarily unit) quaternion (x, y, z, w); the norm is divided out.
@@ -82,7 +96,7 @@ SE3<S> jointPlacement(const Joint& j, ConstVecRef<S> q) {
 /// the full rotation product is then with the constant X (Jet times double), and the joint rotation
 /// touches two columns only.
 template <class S>
-void jointPlacements(const Joint& j, ConstVecRef<S> q, const SE3<S>* oMp, SE3<S>& liMi, SE3<S>& oMi) {
+MARMOT_DETAIL_PASS void jointPlacements(const Joint& j, ConstVecRef<S> q, const SE3<S>* oMp, SE3<S>& liMi, SE3<S>& oMi) {
   // In double the plain product is cheaper (no Jet-times-Jet product to save).
   const int k = j.type == JointType::Revolute && !std::is_same_v<S, double> ? coordinateAxis(j) : -1;
   if (k < 0) {

@@ -6,7 +6,7 @@
 namespace marmot {
 
 template <class S>
-void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q) {
+MARMOT_DETAIL_FLATTEN void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q) {
   detail::checkData("forwardKinematics", model, data);
   detail::checkQ("forwardKinematics", model, q);
   for (JointIndex i = 1; i < model.njoints(); ++i) {
@@ -16,7 +16,7 @@ void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q) {
 }
 
 template <class S>
-void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v) {
+MARMOT_DETAIL_FLATTEN void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v) {
   detail::checkData("forwardKinematics", model, data);
   detail::checkQ("forwardKinematics", model, q);
   detail::checkV("forwardKinematics", "v", model, v);
@@ -30,7 +30,7 @@ void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q, Cons
 }
 
 template <class S>
-void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v,
+MARMOT_DETAIL_FLATTEN void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v,
                        ConstVecRef<S> a) {
   detail::checkV("forwardKinematics", "a", model, a);
   forwardKinematics<S>(model, data, q, v);
@@ -42,12 +42,12 @@ void forwardKinematics(const Model& model, Data<S>& data, ConstVecRef<S> q, Cons
 }
 
 template <class S>
-void updateFramePlacements(const Model& model, Data<S>& data) {
+MARMOT_DETAIL_FLATTEN void updateFramePlacements(const Model& model, Data<S>& data) {
   for (FrameIndex f = 0; f < model.nframes(); ++f) data.oMf[f] = framePlacement<S>(model, data, f);
 }
 
 template <class S>
-SE3<S> framePlacement(const Model& model, const Data<S>& data, FrameIndex frame) {
+MARMOT_DETAIL_FLATTEN SE3<S> framePlacement(const Model& model, const Data<S>& data, FrameIndex frame) {
   detail::checkData("framePlacement", model, data);
   detail::checkFrame("framePlacement", model, frame);
   const Frame& fr = model.frames[frame];
@@ -71,7 +71,7 @@ Motion<S> expressFrameMotion(const SE3<S>& oMf, const Motion<S>& local, Referenc
 }  // namespace detail
 
 template <class S>
-Motion<S> frameVelocity(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf) {
+MARMOT_DETAIL_FLATTEN Motion<S> frameVelocity(const Model& model, const Data<S>& data, FrameIndex frame, ReferenceFrame rf) {
   detail::checkData("frameVelocity", model, data);
   detail::checkFrame("frameVelocity", model, frame);
   const Frame& fr = model.frames[frame];
@@ -80,7 +80,7 @@ Motion<S> frameVelocity(const Model& model, const Data<S>& data, FrameIndex fram
 }
 
 template <class S>
-Motion<S> frameAcceleration(const Model& model, const Data<S>& data, FrameIndex frame,
+MARMOT_DETAIL_FLATTEN Motion<S> frameAcceleration(const Model& model, const Data<S>& data, FrameIndex frame,
                             ReferenceFrame rf) {
   detail::checkData("frameAcceleration", model, data);
   detail::checkFrame("frameAcceleration", model, frame);
@@ -90,7 +90,7 @@ Motion<S> frameAcceleration(const Model& model, const Data<S>& data, FrameIndex 
 }
 
 template <class S>
-Motion<S> frameClassicalAcceleration(const Model& model, const Data<S>& data, FrameIndex frame,
+MARMOT_DETAIL_FLATTEN Motion<S> frameClassicalAcceleration(const Model& model, const Data<S>& data, FrameIndex frame,
                                      ReferenceFrame rf) {
   detail::checkData("frameClassicalAcceleration", model, data);
   detail::checkFrame("frameClassicalAcceleration", model, frame);

@@ -41,7 +41,7 @@ void gatherExternalWrenches(const Model& model, Data<S>& data, std::span<const F
 
 /// RNEA with compile-time switches for the velocity and acceleration terms.
 template <class S, bool kVelocity, bool kAcceleration>
-void rneaPass(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v, ConstVecRef<S> a,
+MARMOT_DETAIL_FLATTEN void rneaPass(const Model& model, Data<S>& data, ConstVecRef<S> q, ConstVecRef<S> v, ConstVecRef<S> a,
               std::span<const FrameWrench<S>> fext, VecX<S>& out) {
   data.a_gf[0] = Motion<S>(-model.gravity.template cast<S>(), Vec3<S>::Zero());
   for (JointIndex i = 1; i < model.njoints(); ++i) {
