@@ -13,6 +13,7 @@ add_executable(marmot
   commands/robot_sim_command.cpp
   commands/list_command.cpp
   commands/solve_command.cpp
+  commands/marm_urdf_command.cpp
   common/json_output.cpp
   common/model_loading.cpp
   common/number_list.cpp)

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "commands/commands.hpp"
+#include "commands/marm_urdf_command.hpp"
 #include "commands/solve_command.hpp"
 #include "common/one_line.hpp"
 #include "common/usage_error.hpp"
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   addRobotSimCommand(app);
   addListCommand(app);
   addSolveCommand(app);
+  addMarmUrdfCommand(app);
   // After the commands: CLI11 copies a parent's footer into subcommands created later.
   app.footer("Examples:\n"
              "  marmot model info apps/examples/planar_arm.urdf\n"

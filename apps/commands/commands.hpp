@@ -15,5 +15,7 @@ void addRobotSimCommand(CLI::App& app);
 void addListCommand(CLI::App& app);
 /// `marmot solve <problem>`: solve a named problem, optionally write its trajectory.
 void addSolveCommand(CLI::App& app);
+/// `marmot marm-urdf`: the URDF of the MARM robot for a variant, link lengths and payload.
+void addMarmUrdfCommand(CLI::App& app);
 
 }  // namespace marmot::cli
