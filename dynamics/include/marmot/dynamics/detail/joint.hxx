@@ -9,7 +9,7 @@
 
 // GCC stops inlining once a translation unit has grown by --param inline-unit-growth (40%). The Jet
 // instantiation reaches that limit early, after which every Jet operation inside Eigen expressions
-// becomes an out-of-line call (2.5-3.5x the instructions). The kernels are therefore flattened:
+// becomes an out-of-line call (2.5-3.7x the instructions, callgrind). The kernels are therefore flattened:
 // everything they call is inlined into them, whatever the unit's growth. A flattened function may
 // still grow by only --param large-function-growth (100%), so big kernels are split into passes
 // (MARMOT_DETAIL_PASS: flattened, and kept out of line so that their callers stay small).
