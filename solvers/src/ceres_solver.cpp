@@ -12,8 +12,11 @@
 //
 // Active bounds: see ceres_bounds.hpp (coordinates held on a bound are locked between inner solves).
 //
-// Stop: Converged when max violation <= constraint_tolerance, Ceres converged and the active set of
-// bounds did not change; Infeasible when
+// Stop: Converged when max violation <= constraint_tolerance, Ceres converged, the active set of
+// bounds did not change and the first-order cost error |λᵀ r| of the multiplier estimate is below
+// CeresSettings::cost_accuracy (at most max_polish_iterations more outer iterations for that; the
+// inner solves stop on the gradient, not on Ceres' relative cost change, which halted them early
+// against the AL's constant and left the multipliers creeping); Infeasible when
 // every violated row is at the penalty cap and the violation stalls for two outer iterations;
 // IterationLimit / TimeLimit; NumericalFailure when Ceres fails.
 
@@ -21,6 +24,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -65,6 +69,8 @@ void checkSettings(const CeresSettings& s) {
   if (!(s.max_penalty >= s.initial_penalty)) fail("max_penalty must be >= initial_penalty");
   if (!(s.violation_decrease > 0.0 && s.violation_decrease < 1.0)) fail("violation_decrease must be in (0, 1)");
   if (!(s.cost_epsilon > 0.0)) fail("cost_epsilon must be positive");
+  if (!(s.cost_accuracy > 0.0)) fail("cost_accuracy must be positive");
+  if (s.max_polish_iterations < 0) fail("max_polish_iterations must be >= 0");
   linearSolverType(s.linear_solver);
 }
 
@@ -78,7 +84,7 @@ struct CeresModel {
   int residual_blocks = 0;
 
   CeresModel(const ocp::Transcription& nlp, ocp::Transcription::Point& x, const MultiplierState& multipliers,
-             double cost_epsilon, EvaluationErrors& errors) {
+             double cost_epsilon, EvaluationErrors& errors, detail::EvaluationCounts& counts) {
     ceres::Problem::Options po;
     po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -110,7 +116,7 @@ struct CeresModel {
       if (params.empty()) continue;  // a term of parameters only: constant
       std::vector<double*> ptrs;
       for (int b : params) ptrs.push_back(x[b].data());
-      problem->AddResidualBlock(new InstanceCostFunction(nlp, inst, params, manifolds, &multipliers, cost_epsilon, &errors),
+      problem->AddResidualBlock(new InstanceCostFunction(nlp, inst, params, manifolds, &multipliers, cost_epsilon, &errors, &counts),
                                 nullptr, ptrs);
       ++residual_blocks;
     }
@@ -161,6 +167,8 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   std::ostream& log = options.log ? *options.log : std::cout;
   const double tol = options.constraint_tolerance;
+  // One line of outer-loop internals per iteration (verbosity 2, or MARMOT_CERES_DEBUG set).
+  const bool debug = options.verbosity >= 2 || std::getenv("MARMOT_CERES_DEBUG") != nullptr;
   Result result;
 
   clampIntoBounds(nlp, x);
@@ -169,7 +177,8 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   const detail::ConstraintBounds bounds = detail::constraintBounds(nlp);
   MultiplierState multipliers{VecX<double>::Zero(m), VecX<double>::Constant(m, settings_.initial_penalty)};
   EvaluationErrors errors;
-  CeresModel model(nlp, x, multipliers, settings_.cost_epsilon, errors);
+  detail::EvaluationCounts counts;
+  CeresModel model(nlp, x, multipliers, settings_.cost_epsilon, errors, counts);
   detail::BoundActiveSet active_bounds(nlp);
 
   double violation = nlp.maxViolation(x);
@@ -190,7 +199,9 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   co.linear_solver_type = linearSolverType(settings_.linear_solver);
   co.num_threads = std::max(1, options.threads);
   co.max_num_iterations = settings_.max_inner_iterations;
-  co.function_tolerance = options.cost_tolerance;
+  // Relative to the whole AL objective, a decrease below cost_tolerance is not yet stationarity
+  // (it stopped inner solves with |grad| ~ 1e-4 on the double integrator): stop on the gradient.
+  co.function_tolerance = 1e-16;
   co.gradient_tolerance = options.optimality_tolerance;
   co.parameter_tolerance = options.step_tolerance;
   co.logging_type = options.verbosity >= 2 ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
@@ -198,7 +209,8 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
 
   VecX<double> previous_rows = VecX<double>::Constant(m, std::numeric_limits<double>::infinity());
   double previous_violation = std::numeric_limits<double>::infinity();
-  int stalled = 0, ceres_iterations = 0;
+  int stalled = 0, ceres_iterations = 0, polish_iterations = 0;
+  double previous_cost_error = std::numeric_limits<double>::infinity();
   double stationarity = std::numeric_limits<double>::quiet_NaN(), ceres_gradient = stationarity;
   std::string last_report, reason;
   result.status = Status::IterationLimit;
@@ -255,11 +267,38 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     result.log.push_back(rec);
     if (options.verbosity >= 1) printIteration(log, rec);
 
-    if (violation <= tol && inner_converged && !active_set_changed) {
+    // First-order estimate of how far the cost is from the cost of the feasible point the
+    // multipliers converge to: |Σ λ_i r_i|, r the signed violation of each row. Stopping on the
+    // violation alone leaves the AL's multiplier bias in the answer (all defects off on one side).
+    double cost_error = 0.0;
+    for (int i = 0; i < m; ++i)
+      cost_error += multipliers.lambda[i] * (g[i] - std::clamp(g[i], bounds.lower[i], bounds.upper[i]));
+    cost_error = std::abs(cost_error);
+    const double cost_now = nlp.cost(x);
+    const bool accurate =
+        cost_error <= settings_.cost_accuracy * std::max(1.0, std::abs(cost_now)) || violation <= 1e-3 * tol;
+    if (debug) log << "[ceres] k=" << k << " f=" << cost_now << " viol=" << violation << " E=" << cost_error
+                         << " stat=" << stationarity << " mu=" << (m ? multipliers.mu.maxCoeff() : 0.0)
+                         << " inner=" << inner_iterations << " conv=" << inner_converged
+                         << " aset=" << active_set_changed << " locked=" << active_bounds.lockedCount()
+                         << " t=" << elapsed() << " nv=" << counts.values << " nj=" << counts.jacobians << " | " << last_report << "\n";
+    const bool feasible_and_stationary = violation <= tol && inner_converged && !active_set_changed;
+    if (feasible_and_stationary && accurate) {
       result.status = Status::Converged;
       reason = "converged";
       break;
     }
+    // Polishing: feasible, but the multipliers still move the cost; a noisy term (an adaptive
+    // integrator) can keep the estimate from reaching cost_accuracy, so the polish is bounded.
+    const bool accuracy_stalled = feasible_and_stationary && cost_error > 0.25 * previous_cost_error;
+    if (feasible_and_stationary && ++polish_iterations > settings_.max_polish_iterations) {
+      result.status = Status::Converged;
+      reason = "converged (feasible and stationary; after " + std::to_string(settings_.max_polish_iterations) +
+               " polishing iterations the first-order cost error estimate is " + format(cost_error) +
+               ", above cost_accuracy " + format(settings_.cost_accuracy) + " x max(1, |f|))";
+      break;
+    }
+    previous_cost_error = feasible_and_stationary ? cost_error : std::numeric_limits<double>::infinity();
     if (summary.termination_type == ceres::NO_CONVERGENCE && elapsed() >= options.max_time_s) {
       result.status = Status::TimeLimit;
       reason = "reached max_time_s = " + format(options.max_time_s) + " s inside Ceres";
@@ -267,8 +306,10 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     }
     // Penalties: grow on the rows whose violation did not drop enough.
     bool violated_rows_at_cap = violation > tol;
+    // While polishing, the rows that still carry a violation grow when the cost error stalls.
+    const double grow_above = accuracy_stalled ? 1e-3 * tol : tol;
     for (int i = 0; i < m; ++i) {
-      if (rows[i] > tol && rows[i] > settings_.violation_decrease * previous_rows[i])
+      if (rows[i] > grow_above && rows[i] > settings_.violation_decrease * previous_rows[i])
         multipliers.mu[i] = std::min(multipliers.mu[i] * settings_.penalty_growth, settings_.max_penalty);
       if (rows[i] > tol && multipliers.mu[i] < settings_.max_penalty) violated_rows_at_cap = false;
     }
@@ -286,7 +327,8 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   std::ostringstream msg;
   msg << reason << "; " << result.iterations << " outer / " << ceres_iterations << " Ceres iterations, max violation "
       << format(violation) << " (tolerance " << format(tol) << "), stationarity (projected |grad L|_inf) " << format(stationarity)
-      << ", " << active_bounds.lockedCount() << " coordinates on an active bound"
+      << ", " << active_bounds.lockedCount() << " coordinates on an active bound; " << counts.values
+      << " value and " << counts.jacobians << " Jacobian evaluations of the terms"
       << "; last Ceres solve: " << last_report;
   result.message = msg.str();
   return result;

@@ -41,9 +41,9 @@ InstanceCostFunction::InstanceCostFunction(const ocp::Transcription& nlp, const 
                                            std::vector<int> params,
                                            const std::vector<const StateSpaceManifold*>& manifolds,
                                            const MultiplierState* multipliers, double cost_epsilon,
-                                           EvaluationErrors* errors)
+                                           EvaluationErrors* errors, EvaluationCounts* counts)
     : nlp_(nlp), inst_(inst), term_(nlp.termOf(inst)), params_(std::move(params)), multipliers_(multipliers),
-      cost_epsilon_(cost_epsilon), errors_(errors) {
+      cost_epsilon_(cost_epsilon), errors_(errors), counts_(counts) {
   set_num_residuals(inst.m);
   for (int b : params_) {
     mutable_parameter_block_sizes()->push_back(nlp.blocks()[b].nx);
@@ -73,9 +73,31 @@ bool InstanceCostFunction::evaluate(double const* const* parameters, double* res
   if (jacobians != nullptr)
     for (std::size_t p = 0; p < params_.size(); ++p) want_jacobians = want_jacobians || jacobians[p] != nullptr;
 
+  std::vector<double> point;
+  for (std::size_t p = 0; p < params_.size(); ++p)
+    point.insert(point.end(), parameters[p], parameters[p] + nlp_.blocks()[params_[p]].nx);
   VecX<double> value;
   std::vector<MatX<double>> J;
-  nlp_.evaluate(inst_, x, value, want_jacobians ? &J : nullptr);
+  bool cached = false;
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    cached = point == cached_point_;
+    if (cached) value = cached_value_;
+  }
+  if (want_jacobians) {
+    VecX<double> with_jacobians;
+    nlp_.evaluate(inst_, x, with_jacobians, &J);
+    ++counts_->jacobians;
+    if (!cached) value = with_jacobians;
+  } else if (!cached) {
+    nlp_.evaluate(inst_, x, value, nullptr);
+    ++counts_->values;
+  }
+  if (!cached) {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    cached_point_ = std::move(point);
+    cached_value_ = value;
+  }
 
   // rho = transformed value; row_scale(i) = d rho_i / d value_i.
   const int m = inst_.m;

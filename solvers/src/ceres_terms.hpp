@@ -5,6 +5,7 @@
 
 #include <ceres/cost_function.h>
 
+#include <atomic>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -31,13 +32,21 @@ class EvaluationErrors {
   std::string first_;
 };
 
+/// How often the instances were evaluated (the cost of a solve with expensive terms such as
+/// CVODES shooting is in these counts, not in the iterations).
+struct EvaluationCounts {
+  std::atomic<long> values{0};     ///< evaluations without Jacobians
+  std::atomic<long> jacobians{0};  ///< evaluations with Jacobians
+};
+
 class InstanceCostFunction final : public ceres::CostFunction {
  public:
   /// `params`: the distinct blocks of the instance, in Ceres parameter order; `manifolds[b]` is the
   /// manifold of block b, or null for a Euclidean block. Everything referenced must outlive this.
   InstanceCostFunction(const ocp::Transcription& nlp, const ocp::Transcription::Instance& inst,
                        std::vector<int> params, const std::vector<const StateSpaceManifold*>& manifolds,
-                       const MultiplierState* multipliers, double cost_epsilon, EvaluationErrors* errors);
+                       const MultiplierState* multipliers, double cost_epsilon, EvaluationErrors* errors,
+                       EvaluationCounts* counts);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
@@ -53,6 +62,15 @@ class InstanceCostFunction final : public ceres::CostFunction {
   const MultiplierState* multipliers_;
   double cost_epsilon_;
   EvaluationErrors* errors_;
+  EvaluationCounts* counts_;
+  /// The term value at the last point evaluated. An adaptive integrator (CVODES with sensitivity
+  /// error control) gives values that differ within its tolerance with and without Jacobians; Ceres
+  /// asks for Jacobians at the point it has just accepted from a value-only evaluation, and that
+  /// value is reused there, so that the residual does not jump between two functions of x
+  /// (integrator noise in the trust-region ratio) and a repeated point is not integrated again.
+  mutable std::mutex cache_mutex_;
+  mutable std::vector<double> cached_point_;
+  mutable VecX<double> cached_value_;
 };
 
 /// The distinct decision blocks an instance reads (an argument may repeat a block).

@@ -25,10 +25,6 @@ struct SolveCase {
 /// fixed, delete its line here.
 bool knownFailure(const SolveCase& c) {
   static const std::vector<std::array<std::string, 3>> known = {
-      // Augmented-Lagrangian bias: cost 12.00449 (rk4) / 12.00519 (cvodes) vs 12.004802, relative
-      // error 2.6e-5 / 3.2e-5 > 1e-5, max violation 2.3e-7 / 8.1e-7 (all defects off on one side).
-      {"double-integrator", "ceres", "rk4"},
-      {"double-integrator", "ceres", "cvodes"},
       // Converged to a different, cheaper local optimum: 58.22550 (Ipopt warm-started from it stays
       // at 58.22552 with violation 9e-12), 1.04 % below Kelly's 58.8392 (Ipopt: 58.82970).
       {"cart-pole", "ceres", "rk4"},

@@ -39,6 +39,13 @@ struct CeresSettings {
   double penalty_growth = 10.0;
   double max_penalty = 1e8;         ///< cap on μ; at the cap a stalled violation means "infeasible"
   double violation_decrease = 0.25; ///< a row's violation must fall below this factor of its last one
+  /// Converged also needs |Σ λ_i r_i| <= cost_accuracy max(1, |f|) (r: signed row violations): the
+  /// first-order cost error left by the multiplier estimate, so that the answer is accurate, not
+  /// only feasible to constraint_tolerance (or a violation below 1e-3 constraint_tolerance).
+  double cost_accuracy = 1e-9;
+  /// Outer iterations allowed, once feasible and stationary, to reach cost_accuracy (with penalty
+  /// growth on the rows still violated when the estimate stalls); then Converged with a note.
+  int max_polish_iterations = 10;
   /// ε of the general-cost residual sqrt(2 (c - lb + ε)): keeps its derivative finite at c = lb.
   double cost_epsilon = 1e-9;
   /// Start from least-squares multipliers when the starting point is nearly feasible (warm starts).
