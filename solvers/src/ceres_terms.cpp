@@ -78,25 +78,29 @@ bool InstanceCostFunction::evaluate(double const* const* parameters, double* res
     point.insert(point.end(), parameters[p], parameters[p] + nlp_.blocks()[params_[p]].nx);
   VecX<double> value;
   std::vector<MatX<double>> J;
-  bool cached = false;
+  bool cached = false, cached_jacobians = false;
   {
     std::lock_guard<std::mutex> lock(cache_mutex_);
     cached = point == cached_point_;
     if (cached) value = cached_value_;
+    cached_jacobians = cached && !cached_jacobians_.empty();
+    if (want_jacobians && cached_jacobians) J = cached_jacobians_;
   }
-  if (want_jacobians) {
+  if (want_jacobians && !cached_jacobians) {
     VecX<double> with_jacobians;
     nlp_.evaluate(inst_, x, with_jacobians, &J);
     ++counts_->jacobians;
     if (!cached) value = with_jacobians;
-  } else if (!cached) {
+  } else if (!want_jacobians && !cached) {
     nlp_.evaluate(inst_, x, value, nullptr);
     ++counts_->values;
   }
-  if (!cached) {
+  if (!cached || (want_jacobians && !cached_jacobians)) {
     std::lock_guard<std::mutex> lock(cache_mutex_);
+    if (!cached) cached_jacobians_.clear();
     cached_point_ = std::move(point);
     cached_value_ = value;
+    if (want_jacobians) cached_jacobians_ = J;
   }
 
   // rho = transformed value; row_scale(i) = d rho_i / d value_i.

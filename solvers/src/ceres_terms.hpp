@@ -71,6 +71,9 @@ class InstanceCostFunction final : public ceres::CostFunction {
   mutable std::mutex cache_mutex_;
   mutable std::vector<double> cached_point_;
   mutable VecX<double> cached_value_;
+  /// The term Jacobians at cached_point_ when computed there (empty otherwise): with bounds, Ceres'
+  /// projected line search asks for the gradient at the candidate, and again after accepting it.
+  mutable std::vector<MatX<double>> cached_jacobians_;
 };
 
 /// The distinct decision blocks an instance reads (an argument may repeat a block).
