@@ -18,3 +18,9 @@ target_compile_definitions(bench_dynamics PRIVATE MARMOT_BENCH_ROBOTS_DIR="${MAR
 target_compile_options(bench_dynamics PRIVATE -Wall -Wextra)
 target_link_libraries(bench_dynamics PRIVATE marmot::dynamics marmot_mujoco_support benchmark::benchmark
                                              mujoco::mujoco)
+
+# bench_ocp: a named optimal control problem (default cart-pole) over grid sizes and backends, one
+# process, a markdown table; bench/run_ocp_bench.sh runs it (docs/benchmarks.md).
+add_executable(bench_ocp bench_ocp.cpp)
+target_compile_options(bench_ocp PRIVATE -Wall -Wextra)
+target_link_libraries(bench_ocp PRIVATE marmot::problems marmot::solvers)

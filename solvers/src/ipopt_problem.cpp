@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <iostream>
 
+#include <IpIpoptCalculatedQuantities.hpp>
+
 namespace marmot::solvers::detail {
 
 IpoptProblem::IpoptProblem(FlatNlp& flat, const Options& options)
@@ -101,8 +103,17 @@ bool IpoptProblem::intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index
 void IpoptProblem::finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
                                      const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*,
                                      const Ipopt::Number*, Ipopt::Number, const Ipopt::IpoptData*,
-                                     Ipopt::IpoptCalculatedQuantities*) {
+                                     Ipopt::IpoptCalculatedQuantities* ip_cq) {
   if (x != nullptr) z_final_.assign(x, x + n);
+  if (ip_cq != nullptr) {
+    // Complementarity against mu = 0: the true KKT residual, not the barrier problem's.
+    try {
+      final_.dual_infeasibility = ip_cq->unscaled_curr_dual_infeasibility(Ipopt::NORM_MAX);
+      final_.complementarity = ip_cq->unscaled_curr_complementarity(0.0, Ipopt::NORM_MAX);
+      final_.constraint_violation = ip_cq->unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX);
+    } catch (...) {  // Ipopt's own exceptions are not std::exception; the measures stay NaN
+    }
+  }
 }
 
 }  // namespace marmot::solvers::detail

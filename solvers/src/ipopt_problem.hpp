@@ -6,6 +6,7 @@
 #include <IpTNLP.hpp>
 
 #include <chrono>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,14 @@ class IpoptProblem final : public Ipopt::TNLP {
   int iterations() const { return iterations_; }
   bool stoppedForTime() const { return stopped_for_time_; }
   bool restorationSeen() const { return restoration_seen_; }
+  /// Ipopt's unscaled optimality measures at the final point (max norms; NaN if not reported):
+  /// stationarity of the Lagrangian, complementarity, constraint violation.
+  struct FinalMeasures {
+    double dual_infeasibility = std::numeric_limits<double>::quiet_NaN();
+    double complementarity = std::numeric_limits<double>::quiet_NaN();
+    double constraint_violation = std::numeric_limits<double>::quiet_NaN();
+  };
+  const FinalMeasures& finalMeasures() const { return final_; }
   /// The first evaluation error (a non-finite term...), empty if none.
   const std::string& evaluationError() const { return evaluation_error_; }
 
@@ -64,6 +73,7 @@ class IpoptProblem final : public Ipopt::TNLP {
   bool stopped_for_time_ = false;
   bool restoration_seen_ = false;
   std::string evaluation_error_;
+  FinalMeasures final_;
 };
 
 }  // namespace marmot::solvers::detail

@@ -1,9 +1,22 @@
 // Ipopt backend (3.11, MUMPS): interior point on the flat view of the transcription, sparse
 // constraint Jacobian, limited-memory Hessian approximation.
+//
+// Converged means the requested tolerances hold at the answer, in Ipopt's unscaled measures:
+//   |∇f + Jᵀλ - z|_inf <= optimality_tolerance   (dual_inf_tol; Ipopt's default is 1)
+//   max complementarity <= optimality_tolerance  (compl_inf_tol; default 1e-4)
+//   constraint violation <= constraint_tolerance (constr_viol_tol)
+// on top of Ipopt's scaled test (tol = optimality_tolerance). The scaled test alone is not enough:
+// Ipopt divides the dual infeasibility by the mean multiplier size / 100, and on problems with
+// large or non-unique multipliers (goddard: h(0) = 1 both fixed and on its bound) that stops it at
+// a dual infeasibility of 1.8e-4, h(T) 3.3e-3 short of the optimum. Ipopt's "acceptable level" stop
+// (looser acceptable_* tolerances) is switched off (acceptable_iter = 0); if Ipopt still ends there
+// (it falls back to its last acceptable point after a failure), the result is Converged only when
+// the final point meets the three tolerances above, NotConverged otherwise.
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -24,7 +37,7 @@ StatusMapping mapStatus(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
     case Solve_Succeeded: return {Status::Converged, "optimal solution found (tol)"};
     case Solved_To_Acceptable_Level:
-      return {Status::Converged, "solved to the acceptable level (acceptable_tol), not to tol"};
+      return {Status::NotConverged, "stopped at the acceptable level (acceptable_tol), not at the requested tolerances"};
     case Infeasible_Problem_Detected:
       return {Status::Infeasible, "converged to a point of local infeasibility: the problem may be infeasible"};
     case Search_Direction_Becomes_Too_Small:
@@ -77,7 +90,11 @@ class IpoptSolver final : public Solver {
     setOption(*app, "hessian_approximation", std::string("limited-memory"));
     setOption(*app, "tol", options.optimality_tolerance);
     setOption(*app, "constr_viol_tol", options.constraint_tolerance);
-    // "Acceptable" must not mean less feasible than asked for.
+    setOption(*app, "dual_inf_tol", options.optimality_tolerance);
+    setOption(*app, "compl_inf_tol", options.optimality_tolerance);
+    // No stop at the looser "acceptable" tolerances; should Ipopt still end there, the final
+    // measures decide (see the top of this file).
+    setOption(*app, "acceptable_iter", 0);
     setOption(*app, "acceptable_constr_viol_tol", options.constraint_tolerance);
     // Ipopt relaxes every bound by 1e-8 relative by default, which lands the answer outside the
     // bounds (and row bounds) by up to that much: keep them exact.
@@ -94,8 +111,21 @@ class IpoptSolver final : public Solver {
     StatusMapping mapped = mapStatus(code);
     if (code == Ipopt::User_Requested_Stop && problem->stoppedForTime())
       mapped = {Status::TimeLimit, "stopped at max_time_s (wall clock)"};
+    const detail::IpoptProblem::FinalMeasures& measures = problem->finalMeasures();
+    const bool tolerances_met = measures.dual_infeasibility <= options.optimality_tolerance &&
+                                measures.complementarity <= options.optimality_tolerance &&
+                                measures.constraint_violation <= options.constraint_tolerance;  // false for NaN
+    if (code == Ipopt::Solved_To_Acceptable_Level && tolerances_met)
+      mapped = {Status::Converged, "stopped at the acceptable level, but the final point meets the requested tolerances"};
     result.status = mapped.status;
     result.message = std::string("Ipopt: ") + mapped.text;
+    char measured[200];
+    std::snprintf(measured, sizeof measured,
+                  "; final dual infeasibility %.3g, complementarity %.3g (tolerance %.3g), constraint violation %.3g "
+                  "(tolerance %.3g), unscaled max norms",
+                  measures.dual_infeasibility, measures.complementarity, options.optimality_tolerance,
+                  measures.constraint_violation, options.constraint_tolerance);
+    result.message += measured;
     if (!problem->evaluationError().empty())
       result.message += "; an evaluation failed at a trial point (step shortened): " + problem->evaluationError();
     if (problem->restorationSeen()) result.message += "; the restoration phase was entered";

@@ -33,11 +33,16 @@ bool knownFailure(const SolveCase& c) {
       // "infeasible": h(T) = 1.336 (rk4) / 1.349 (cvodes) with violation 2.6e-2 / 1.4e-2.
       {"goddard", "ceres", "rk4"},
       {"goddard", "ceres", "cvodes"},
-      // Reports converged at h(T) = 1.009510 (error 3.3e-3, 14 iterations) from COPS's guess; a
-      // warm restart from that point climbs on to 1.0122: the stop is premature.
-      {"goddard", "ipopt", "rk4"},
+      // Ipopt's stop now needs the unscaled dual infeasibility <= 1e-8 (it used to stop at 1.8e-4,
+      // h(T) = 1.009510, reported converged); rk4 converges (h(T) = 1.0128369, 481 iterations), but
+      // with CVODES the limited-memory Hessian crawls (steps ~ 1e-4 at the barrier floor mu = 1e-11):
+      // iteration_limit at 500, h(T) = 1.008888, violation 1.2e-11.
       {"goddard", "ipopt", "cvodes"},
-      // not_converged after 2-4 iterations, violation 0.43 (rk4) / 0.048 (cvodes).
+      // SLSQP: 2-4 iterations, violation 0.43 (rk4) / 0.048 (cvodes) from COPS's guess (violation
+      // 0.41 at the start, never reduced): NLopt's "more than iter SQP iterations" failure (SLSQP
+      // modes 3/4/9: LSQ subproblem iteration limit or incompatible linearised constraints) or an
+      // ftol stop on a repeated point at an infeasible iterate. Row scaling by the Jacobian at the
+      // start and a restart from the returned point were tried and did not help.
       {"goddard", "nlopt", "rk4"},
       {"goddard", "nlopt", "cvodes"},
   };
