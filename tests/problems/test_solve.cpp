@@ -28,9 +28,12 @@ bool knownFailure(const SolveCase& c) {
       // Converged to a different, cheaper local optimum: 58.22550 (Ipopt warm-started from it stays
       // at 58.22552 with violation 9e-12), 1.04 % below Kelly's 58.8392 (Ipopt: 58.82970).
       {"cart-pole", "ceres", "rk4"},
-      // Time limit (300 s) after 7 outer iterations, cost 49.59, violation 2.2e-2.
+      // Converges (21 outer iterations, 288 s, violation 1.9e-8) to the same cheaper local optimum as
+      // rk4: 58.22498, error 1.04e-2 (was: time limit after 7 outer iterations, cost 49.59).
       {"cart-pole", "ceres", "cvodes"},
-      // "infeasible": h(T) = 1.336 (rk4) / 1.349 (cvodes) with violation 2.6e-2 / 1.4e-2.
+      // "infeasible": h(T) = 1.336 (rk4, 0.8 s) / 1.569 (cvodes, 39 s) with violation 2.6e-2 / 9.1e-3:
+      // the penalties reach their cap while the inner solves stay far from stationary (projected
+      // gradient 1e6 at the end) as the locked bounds change every outer iteration.
       {"goddard", "ceres", "rk4"},
       {"goddard", "ceres", "cvodes"},
       // Ipopt's stop now needs the unscaled dual infeasibility <= 1e-8 (it used to stop at 1.8e-4,
