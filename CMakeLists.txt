@@ -28,8 +28,8 @@ add_subdirectory(ocp)
 find_package(mujoco REQUIRED)  # the executor's in-process simulator
 add_subdirectory(executor)
 add_subdirectory(solvers)
-add_subdirectory(problems)
 add_subdirectory(constraints)
+add_subdirectory(problems)
 
 if(MARMOT_BUILD_APPS)
   add_subdirectory(apps)

@@ -11,6 +11,7 @@ marmot_add_library(problems
     src/marm/marm_parameters.cpp
     src/marm/marm_posture.cpp
     src/marm/marm_urdf.cpp
+    src/marm/single_stance.cpp
     src/marm/solid_inertia.cpp
     src/marm/urdf_writer.cpp
-  PUBLIC_DEPS marmot::solvers)
+  PUBLIC_DEPS marmot::solvers marmot::constraints)

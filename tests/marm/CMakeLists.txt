@@ -19,3 +19,5 @@ if(TARGET marmot)
     MARMOT_CLI_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/apps/examples")
   add_dependencies(test_marm_cli marmot)
 endif()
+
+marmot_add_test(test_marm_single_stance SOURCES test_single_stance.cpp LIBS marmot::problems)
