@@ -1,3 +1,4 @@
+find_package(nlohmann_json 3 REQUIRED)  # trajectory sidecars
 marmot_add_library(ocp
   SOURCES
     src/derivative_check.cpp
@@ -8,4 +9,5 @@ marmot_add_library(ocp
     src/term.cpp
     src/trajectory_io.cpp
     src/transcription.cpp
-  PUBLIC_DEPS marmot::dynamics)
+  PUBLIC_DEPS marmot::dynamics
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -5,11 +5,17 @@ include(GoogleTest)
 # skip with a message when the folder is absent (a user's clone).
 get_filename_component(MARMOT_SHARED_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/../shared/robots" ABSOLUTE)
 
+# marmot_add_test(name SOURCES ... [LIBS ...] [SERIAL]): SERIAL runs the test's cases alone (no
+# other test in parallel), for real-time tests whose deadlines a busy second core would break.
 function(marmot_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE marmot_test_support ${ARG_LIBS} GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(extra)
+  if(ARG_SERIAL)
+    set(extra RUN_SERIAL TRUE)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${extra})
 endfunction()
 
 add_subdirectory(support)

@@ -8,8 +8,8 @@ target_compile_definitions(marmot_executor_fixtures PRIVATE
   MARMOT_PLANAR_ARM_URDF="${PROJECT_SOURCE_DIR}/apps/examples/planar_arm.urdf")
 
 marmot_add_test(test_executor_trajectory SOURCES test_trajectory.cpp LIBS marmot_executor_fixtures)
-marmot_add_test(test_executor_loop SOURCES test_loop.cpp LIBS marmot_executor_fixtures)
+marmot_add_test(test_executor_loop SOURCES test_loop.cpp LIBS marmot_executor_fixtures SERIAL)
 marmot_add_test(test_executor_safety SOURCES test_safety.cpp LIBS marmot_executor_fixtures)
 marmot_add_test(test_executor_mujoco SOURCES test_mujoco_backend.cpp LIBS marmot_executor_fixtures)
 marmot_add_test(test_executor_protocol SOURCES test_protocol.cpp LIBS marmot::executor ZLIB::ZLIB)
-marmot_add_test(test_executor_udp SOURCES test_udp_link.cpp LIBS marmot_executor_fixtures)
+marmot_add_test(test_executor_udp SOURCES test_udp_link.cpp LIBS marmot_executor_fixtures SERIAL)

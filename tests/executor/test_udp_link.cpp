@@ -157,6 +157,8 @@ TEST(UdpLink, FivePercentLossKeepsControlAndIsReported) {
   UdpController link = controllerTo(relay.socket.localPort());
   Executor executor(test::planarArm(), link, executorOptions());
   const ExecutorResult r = executor.run(swing(3.0));
+  // States the relay drops once the executor has stopped listening are losses nobody can see.
+  const double states_dropped_while_streaming = double(relay.dropped_to_executor.load());
   std::this_thread::sleep_for(std::chrono::milliseconds(30));
   robot.halt();
   const UdpRobotStatistics rs = robot.endpoint.statistics();
@@ -171,7 +173,7 @@ TEST(UdpLink, FivePercentLossKeepsControlAndIsReported) {
   EXPECT_GT(r.link.robot_commands_lost, 0u);  // the executor reports the losses...
   EXPECT_NEAR(double(r.link.robot_commands_lost), double(relay.dropped_to_robot), 5);
   EXPECT_GT(r.link.states_lost, 0u);          // ... in both directions
-  EXPECT_NEAR(double(r.link.states_lost), double(relay.dropped_to_executor), 5);
+  EXPECT_NEAR(double(r.link.states_lost), states_dropped_while_streaming, 5);
   const double rate = double(relay.dropped_to_robot) / (relay.dropped_to_robot + relay.forwarded_to_robot);
   EXPECT_NEAR(rate, 0.05, 0.015);
   EXPECT_LT(r.rms_tracking_error, 0.03);
