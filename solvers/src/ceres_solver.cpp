@@ -167,8 +167,8 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   std::ostream& log = options.log ? *options.log : std::cout;
   const double tol = options.constraint_tolerance;
-  // One line of outer-loop internals per iteration (verbosity 2, or MARMOT_CERES_DEBUG set).
-  const bool debug = options.verbosity >= 2 || std::getenv("MARMOT_CERES_DEBUG") != nullptr;
+  // One line of outer-loop internals per iteration at verbosity 2 (no hidden switch: the options say it all).
+  const bool debug = options.verbosity >= 2;
   Result result;
 
   clampIntoBounds(nlp, x);
