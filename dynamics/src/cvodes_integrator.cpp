@@ -63,12 +63,7 @@ void check(int flag, const char* call) {
 }  // namespace
 
 CvodesIntegrator::CvodesIntegrator(CvodesOptions options) : options_(options) {
-  if (!(options_.rtol > 0.0) || !(options_.atol > 0.0))
-    throw std::invalid_argument("CvodesIntegrator: rtol and atol must be positive (got rtol = " +
-                                std::to_string(options_.rtol) + ", atol = " + std::to_string(options_.atol) + ")");
-  if (options_.max_steps <= 0)
-    throw std::invalid_argument("CvodesIntegrator: max_steps must be positive, got " +
-                                std::to_string(options_.max_steps));
+  detail::checkSundialsOptions("CvodesIntegrator", options_.rtol, options_.atol, options_.max_steps);
 }
 
 std::string CvodesIntegrator::name() const {

@@ -145,4 +145,15 @@ inline void recordSolverMessage(int error_code, const char* module, const char* 
                             (msg ? msg : "");
 }
 
+/// The options every SUNDIALS integrator shares: positive tolerances and step budget, or an
+/// std::invalid_argument naming the integrator and the value.
+inline void checkSundialsOptions(const char* integrator, double rtol, double atol, long max_steps) {
+  if (!(rtol > 0.0) || !(atol > 0.0))
+    throw std::invalid_argument(std::string(integrator) + ": rtol and atol must be positive (got rtol = " +
+                                std::to_string(rtol) + ", atol = " + std::to_string(atol) + ")");
+  if (max_steps <= 0)
+    throw std::invalid_argument(std::string(integrator) + ": max_steps must be positive, got " +
+                                std::to_string(max_steps));
+}
+
 }  // namespace marmot::detail
