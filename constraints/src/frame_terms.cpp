@@ -17,25 +17,34 @@ int targetOutputSize(TargetMode mode) {
   return 0;
 }
 
-namespace {
+template <class Derived>
+FramePlacementTerm<Derived>::FramePlacementTerm(std::shared_ptr<const Model> model, StateLayout layout,
+                                                const std::string& frame, const char* term_name)
+    : ModelTerm(std::move(model), layout), frame_(model_->frameIndex(frame)), term_name_(term_name) {}
 
-/// worldMframe at the configuration of a state argument.
+template <class Derived>
 template <class S>
-SE3<S> placementAt(const Model& model, DataPool<S>& pool, const VecX<S>& q, FrameIndex frame) {
-  auto data = pool.acquire();
-  forwardKinematics<S>(model, *data, q);
-  return framePlacement<S>(model, *data, frame);
+void FramePlacementTerm<Derived>::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const {
+  auto data = this->template pool<S>().acquire();
+  forwardKinematics<S>(*model_, *data, configurationOf(in[0], term_name_));
+  static_cast<const Derived&>(*this).fromPlacement(framePlacement<S>(*model_, *data, frame_), out);
 }
 
-}  // namespace
+template <class Derived>
+void FramePlacementTerm<Derived>::evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const {
+  eval(in, out);
+}
+template <class Derived>
+void FramePlacementTerm<Derived>::evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const {
+  eval(in, out);
+}
 
 FrameTarget::FrameTarget(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame,
                          const SE3<double>& target, TargetMode mode)
-    : ModelTerm(std::move(model), layout), frame_(model_->frameIndex(frame)), target_(target), mode_(mode) {}
+    : FramePlacementTerm(std::move(model), layout, frame, "FrameTarget"), target_(target), mode_(mode) {}
 
 template <class S>
-void FrameTarget::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const {
-  const SE3<S> oMf = placementAt<S>(*model_, pool<S>(), configurationOf(in[0], "FrameTarget"), frame_);
+void FrameTarget::fromPlacement(const SE3<S>& oMf, Eigen::Ref<VecX<S>> out) const {
   const SE3<S> target = target_.cast<S>();
   int row = 0;
   if (mode_ == TargetMode::Pose || mode_ == TargetMode::Position || mode_ == TargetMode::PositionAxis) {
@@ -52,28 +61,22 @@ void FrameTarget::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) cons
     out[row + 1] = Rerr(1, 2);
   }
 }
-void FrameTarget::evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const { eval(in, out); }
-void FrameTarget::evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const { eval(in, out); }
 
 FrameHeight::FrameHeight(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame)
-    : ModelTerm(std::move(model), layout), frame_(model_->frameIndex(frame)) {}
+    : FramePlacementTerm(std::move(model), layout, frame, "FrameHeight") {}
 
 template <class S>
-void FrameHeight::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const {
-  out[0] = placementAt<S>(*model_, pool<S>(), configurationOf(in[0], "FrameHeight"), frame_).p.z();
+void FrameHeight::fromPlacement(const SE3<S>& oMf, Eigen::Ref<VecX<S>> out) const {
+  out[0] = oMf.p.z();
 }
-void FrameHeight::evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const { eval(in, out); }
-void FrameHeight::evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const { eval(in, out); }
 
 FrameTilt::FrameTilt(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame)
-    : ModelTerm(std::move(model), layout), frame_(model_->frameIndex(frame)) {}
+    : FramePlacementTerm(std::move(model), layout, frame, "FrameTilt") {}
 
 template <class S>
-void FrameTilt::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const {
-  out[0] = placementAt<S>(*model_, pool<S>(), configurationOf(in[0], "FrameTilt"), frame_).R(2, 2);
+void FrameTilt::fromPlacement(const SE3<S>& oMf, Eigen::Ref<VecX<S>> out) const {
+  out[0] = oMf.R(2, 2);
 }
-void FrameTilt::evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const { eval(in, out); }
-void FrameTilt::evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const { eval(in, out); }
 
 VecX<double> FrameTilt::lowerBounds(double max_tilt) {
   if (!(max_tilt >= 0.0) || max_tilt > M_PI)
@@ -83,15 +86,17 @@ VecX<double> FrameTilt::lowerBounds(double max_tilt) {
 VecX<double> FrameTilt::upperBounds() { return VecX<double>::Constant(1, 1.0); }
 
 FrameLevel::FrameLevel(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame)
-    : ModelTerm(std::move(model), layout), frame_(model_->frameIndex(frame)) {}
+    : FramePlacementTerm(std::move(model), layout, frame, "FrameLevel") {}
 
 template <class S>
-void FrameLevel::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const {
-  const SE3<S> oMf = placementAt<S>(*model_, pool<S>(), configurationOf(in[0], "FrameLevel"), frame_);
+void FrameLevel::fromPlacement(const SE3<S>& oMf, Eigen::Ref<VecX<S>> out) const {
   out[0] = oMf.R(0, 2);
   out[1] = oMf.R(1, 2);
 }
-void FrameLevel::evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const { eval(in, out); }
-void FrameLevel::evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const { eval(in, out); }
+
+template class FramePlacementTerm<FrameTarget>;
+template class FramePlacementTerm<FrameHeight>;
+template class FramePlacementTerm<FrameTilt>;
+template class FramePlacementTerm<FrameLevel>;
 
 }  // namespace marmot::constraints

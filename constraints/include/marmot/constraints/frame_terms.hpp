@@ -30,64 +30,71 @@ enum class TargetMode {
 };
 int targetOutputSize(TargetMode mode);
 
-class FrameTarget final : public ModelTerm {
+/// What the four terms share: forward kinematics at the configuration of the state argument, then
+/// Derived::fromPlacement(oMf, out) on the frame's world placement (instantiated in the .cpp for
+/// the terms below).
+template <class Derived>
+class FramePlacementTerm : public ModelTerm {
  public:
   /// Throws std::out_of_range naming an unknown frame.
-  FrameTarget(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame, const SE3<double>& target,
-              TargetMode mode);
-  int outputSize() const override { return targetOutputSize(mode_); }
+  FramePlacementTerm(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame,
+                     const char* term_name);
   void evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override;
   void evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override;
-  const SE3<double>& target() const { return target_; }
+
+ protected:
+  FrameIndex frame_;
 
  private:
   template <class S>
   void eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const;
-  FrameIndex frame_;
+  const char* term_name_;
+};
+
+class FrameTarget final : public FramePlacementTerm<FrameTarget> {
+ public:
+  FrameTarget(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame, const SE3<double>& target,
+              TargetMode mode);
+  int outputSize() const override { return targetOutputSize(mode_); }
+  const SE3<double>& target() const { return target_; }
+  template <class S>
+  void fromPlacement(const SE3<S>& oMf, Eigen::Ref<VecX<S>> out) const;
+
+ private:
   SE3<double> target_;
   TargetMode mode_;
 };
 
-class FrameHeight final : public ModelTerm {
+class FrameHeight final : public FramePlacementTerm<FrameHeight> {
  public:
   FrameHeight(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame);
   int outputSize() const override { return 1; }
-  void evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override;
-  void evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override;
-
- private:
   template <class S>
-  void eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const;
-  FrameIndex frame_;
+  void fromPlacement(const SE3<S>& oMf, Eigen::Ref<VecX<S>> out) const;
 };
 
-class FrameTilt final : public ModelTerm {
+class FrameTilt final : public FramePlacementTerm<FrameTilt> {
  public:
   FrameTilt(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame);
   int outputSize() const override { return 1; }
-  void evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override;
-  void evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override;
   /// Bounds for tilt <= max_tilt (radians, in [0, pi]).
   static VecX<double> lowerBounds(double max_tilt);
   static VecX<double> upperBounds();
-
- private:
   template <class S>
-  void eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const;
-  FrameIndex frame_;
+  void fromPlacement(const SE3<S>& oMf, Eigen::Ref<VecX<S>> out) const;
 };
 
-class FrameLevel final : public ModelTerm {
+class FrameLevel final : public FramePlacementTerm<FrameLevel> {
  public:
   FrameLevel(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame);
   int outputSize() const override { return 2; }
-  void evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override;
-  void evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override;
-
- private:
   template <class S>
-  void eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const;
-  FrameIndex frame_;
+  void fromPlacement(const SE3<S>& oMf, Eigen::Ref<VecX<S>> out) const;
 };
+
+extern template class FramePlacementTerm<FrameTarget>;
+extern template class FramePlacementTerm<FrameHeight>;
+extern template class FramePlacementTerm<FrameTilt>;
+extern template class FramePlacementTerm<FrameLevel>;
 
 }  // namespace marmot::constraints
