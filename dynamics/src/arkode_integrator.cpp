@@ -75,13 +75,7 @@ int arkodeWeights(N_Vector z, N_Vector w, void* user_data) {
   return 0;
 }
 
-void check(int flag, const char* call) {
-  if (flag < 0) {
-    std::ostringstream os;
-    os << "ArkodeIntegrator: " << call << " failed with " << detail::takeFlagName(ERKStepGetReturnFlagName(flag));
-    throw std::runtime_error(os.str());
-  }
-}
+void check(int flag, const char* call) { detail::throwOnFailure(flag, "ArkodeIntegrator", call, ERKStepGetReturnFlagName); }
 
 }  // namespace
 

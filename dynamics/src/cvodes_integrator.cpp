@@ -52,13 +52,7 @@ int cvodesSensitivityRhs(int Ns, sunrealtype, N_Vector y, N_Vector, N_Vector* yS
   return 0;
 }
 
-void check(int flag, const char* call) {
-  if (flag < 0) {
-    std::ostringstream os;
-    os << "CvodesIntegrator: " << call << " failed with " << detail::takeFlagName(CVodeGetReturnFlagName(flag));
-    throw std::runtime_error(os.str());
-  }
-}
+void check(int flag, const char* call) { detail::throwOnFailure(flag, "CvodesIntegrator", call, CVodeGetReturnFlagName); }
 
 }  // namespace
 

@@ -99,6 +99,13 @@ inline std::string takeFlagName(char* name) {
   return s;
 }
 
+/// Throws std::runtime_error "<integrator>: <call> failed with <flag name>" for a negative SUNDIALS
+/// return flag; `flag_name` is the module's GetReturnFlagName.
+inline void throwOnFailure(int flag, const char* integrator, const char* call, char* (*flag_name)(long int)) {
+  if (flag >= 0) return;
+  throw std::runtime_error(std::string(integrator) + ": " + call + " failed with " + takeFlagName(flag_name(flag)));
+}
+
 /// What the C callbacks see through user_data: the step's inputs, scratch space, and the first
 /// error met (a C++ exception cannot cross the C code, so it is stored and rethrown afterwards).
 struct StepProblem {
