@@ -65,8 +65,12 @@ bool UdpController::readState(StateFrame& state) {
 void UdpController::writeCommand(const CommandFrame& command) {
   if (command.joints.size() != names_.size()) throw std::invalid_argument("UDP: command for the wrong number of joints");
   const auto bytes = protocol::encodeCommand(command, static_cast<std::uint64_t>(monotonicNowNs()));
-  if (socket_.sendTo(bytes, options_.robot)) ++stats_.commands_sent;
-  else ++stats_.send_errors;
+  if (socket_.sendTo(bytes, options_.robot)) {
+    ++stats_.commands_sent;
+    stats_.last_command_sent_ns = monotonicNowNs();
+  } else {
+    ++stats_.send_errors;
+  }
 }
 
 void UdpController::keepAlive() {

@@ -1,5 +1,6 @@
 #include "marmot/executor/udp_robot_endpoint.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -36,7 +37,8 @@ UdpRobotStatistics UdpRobotEndpoint::statistics() const {
   return stats_;
 }
 
-void UdpRobotEndpoint::handlePacket(std::span<const std::uint8_t> packet, const UdpEndpoint& from) {
+void UdpRobotEndpoint::handlePacket(std::span<const std::uint8_t> packet, const UdpEndpoint& from,
+                                    std::int64_t arrival_ns) {
   protocol::Header header;
   if (const auto e = protocol::decodeHeader(packet, header); e != protocol::DecodeError::None) {
     stats_.rejects.add(e);
@@ -72,7 +74,10 @@ void UdpRobotEndpoint::handlePacket(std::span<const std::uint8_t> packet, const 
   last_command_sequence_ = command.sequence;
   have_command_ = true;
   command_ = std::move(command);
-  last_command_time_ = options_.real_time ? monotonicNowNs() * 1e-9 : sim_.time();
+  last_command_time_ = options_.real_time ? arrival_ns * 1e-9 : sim_.time();
+  stats_.last_command_sequence = last_command_sequence_;
+  stats_.last_command_arrival_ns = arrival_ns;
+  stats_.last_command_read_ns = monotonicNowNs();
   holding_ = false;
 }
 
@@ -80,22 +85,29 @@ void UdpRobotEndpoint::cycle() {
   {
     std::lock_guard<std::mutex> lock(stats_mutex_);
     UdpEndpoint from;
-    while (const auto size = socket_.receive(buffer_, &from)) {
+    std::int64_t arrival_ns = 0;
+    while (const auto size = socket_.receive(buffer_, &from, &arrival_ns)) {
       if (*size > buffer_.size()) {
         stats_.rejects.add(protocol::DecodeError::LengthMismatch);
         continue;
       }
-      handlePacket({buffer_.data(), *size}, from);
+      // The previous cycle emptied the socket: nothing read now arrived before that (this bounds
+      // the error of a wall-clock step in the kernel's timestamp).
+      handlePacket({buffer_.data(), *size}, from, std::max(arrival_ns, previous_check_ns_));
     }
-    const double now = options_.real_time ? monotonicNowNs() * 1e-9 : sim_.time();
+    const std::int64_t now_ns = monotonicNowNs();
+    const double now = options_.real_time ? now_ns * 1e-9 : sim_.time();
     if (!holding_ && now - last_command_time_ > options_.command_timeout) {
       holding_ = true;  // commands stopped: hold where the robot is now
       ++stats_.hold_events;
       stats_.last_hold_entry_time = sim_.time();
+      stats_.last_hold_entry_ns = now_ns;
+      stats_.check_before_hold_ns = previous_check_ns_;
       hold_command_ = sim_.holdCommand(sim_.q(), options_.hold_stiffness, options_.hold_damping);
     }
     stats_.holding = holding_;
     ++stats_.cycles;
+    previous_check_ns_ = now_ns;
   }
   sim_.step(holding_ ? hold_command_ : command_.joints, 1.0 / options_.rate_hz);
 

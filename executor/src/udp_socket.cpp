@@ -9,7 +9,10 @@
 
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <stdexcept>
+
+#include "marmot/executor/loop_clock.hpp"
 
 namespace marmot::executor {
 namespace {
@@ -21,6 +24,24 @@ sockaddr_in toAddress(const UdpEndpoint& e) {
   if (inet_pton(AF_INET, e.host.c_str(), &a.sin_addr) != 1)
     throw std::invalid_argument("'" + e.host + "' is not an IPv4 address");
   return a;
+}
+
+std::int64_t toNs(const timespec& ts) { return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec; }
+
+/// The kernel's receive time of a datagram (SO_TIMESTAMPNS: CLOCK_REALTIME) moved onto
+/// CLOCK_MONOTONIC by the present offset between the two clocks. Without a timestamp, or if the
+/// wall clock jumped so that it would lie in the future: now.
+std::int64_t arrivalOnMonotonicClock(msghdr& msg) {
+  const std::int64_t mono_now = monotonicNowNs();
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_TIMESTAMPNS) continue;
+    timespec received{}, wall_now{};
+    std::memcpy(&received, CMSG_DATA(c), sizeof received);
+    clock_gettime(CLOCK_REALTIME, &wall_now);
+    const std::int64_t age = toNs(wall_now) - toNs(received);
+    return age > 0 ? mono_now - age : mono_now;
+  }
+  return mono_now;
 }
 
 }  // namespace
@@ -59,6 +80,12 @@ UdpSocket::UdpSocket(const std::string& host, std::uint16_t port) {
     ::close(fd_);
     throw std::runtime_error("cannot bind UDP " + host + ":" + std::to_string(port) + ": " + std::strerror(err));
   }
+  const int on = 1;  // kernel receive timestamps (see receive())
+  if (::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    throw std::runtime_error(std::string("cannot enable UDP receive timestamps: ") + std::strerror(err));
+  }
   sockaddr_in bound{};
   socklen_t len = sizeof bound;
   ::getsockname(fd_, reinterpret_cast<sockaddr*>(&bound), &len);
@@ -77,11 +104,20 @@ bool UdpSocket::sendTo(std::span<const std::uint8_t> bytes, const UdpEndpoint& t
   return false;
 }
 
-std::optional<std::size_t> UdpSocket::receive(std::span<std::uint8_t> buffer, UdpEndpoint* from) {
+std::optional<std::size_t> UdpSocket::receive(std::span<std::uint8_t> buffer, UdpEndpoint* from,
+                                              std::int64_t* arrival_ns) {
   for (;;) {
     sockaddr_in a{};
-    socklen_t len = sizeof a;
-    const ssize_t got = ::recvfrom(fd_, buffer.data(), buffer.size(), MSG_TRUNC, reinterpret_cast<sockaddr*>(&a), &len);
+    iovec io{buffer.data(), buffer.size()};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+    msghdr msg{};
+    msg.msg_name = &a;
+    msg.msg_namelen = sizeof a;
+    msg.msg_iov = &io;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t got = ::recvmsg(fd_, &msg, MSG_TRUNC);
     if (got < 0) {
       if (errno == EINTR) continue;
       // ECONNREFUSED: an ICMP "port unreachable" from an earlier send; nothing to read.
@@ -95,6 +131,7 @@ std::optional<std::size_t> UdpSocket::receive(std::span<std::uint8_t> buffer, Ud
       from->host = host;
       from->port = ntohs(a.sin_port);
     }
+    if (arrival_ns) *arrival_ns = arrivalOnMonotonicClock(msg);
     const auto size = static_cast<std::size_t>(got);
     return size > buffer.size() ? buffer.size() + 1 : size;
   }

@@ -223,12 +223,14 @@ TEST(UdpLink, KillingTheRobotProcessAbortsWithinTheFeedbackTimeout) {
   EXPECT_GT(reaction, options.safety.feedback_timeout - 0.005);
 }
 
-// Known failure (issue 5), disabled so that it does not make CI fail at random: in fresh-machine
-// runs on a quiet 2-core machine the robot held 95-133 ms after the executor's run() returned,
-// against a 50 ms command timeout (+30 ms allowed); in the session's own build it held after
-// 51.6 ms. The robot times out on the arrival of its last command, so either commands still reach
-// it after run() returns or its loop sees the timeout late: to be found before enabling this again.
-TEST(UdpLink, DISABLED_StoppingTheExecutorMakesTheRobotHoldWithinItsTimeout) {
+// The robot's timeout counts from the kernel's arrival time of its newest command, so it must hold
+// in its first cycle after (last command sent + timeout). Measured from the executor's last send to
+// the robot's own record of its hold entry (both CLOCK_MONOTONIC), not from run()'s return to a
+// polling thread seeing the flag: that adds this shared machine's scheduling delays (up to 11 ms
+// seen under load). The stopped executor's link keeps sending heartbeats: they must not postpone
+// the hold. (The robot used to time out from when its loop read the command: a loop delayed at the
+// stop then held late by the delay, 95-133 ms in fresh-machine runs; docs/executor.md.)
+TEST(UdpLink, StoppingTheExecutorMakesTheRobotHoldWithinItsTimeout) {
   UdpRobotEndpointOptions robot_options;
   robot_options.command_timeout = 0.05;
   RobotThread robot(robot_options);
@@ -242,26 +244,48 @@ TEST(UdpLink, DISABLED_StoppingTheExecutorMakesTheRobotHoldWithinItsTimeout) {
   Executor executor(test::planarArm(), link, options);
   self = &executor;
   const ExecutorResult r = executor.run(swing(4.0));
-  const std::int64_t stopped = monotonicNowNs();
+  const std::int64_t returned = monotonicNowNs();
   ASSERT_EQ(r.abort.kind, AbortReason::Kind::Requested);
-  // Poll the robot until it reports holding.
-  double held_after = -1;
-  while ((monotonicNowNs() - stopped) * 1e-9 < 1.0) {
-    if (robot.endpoint.statistics().holding) {
-      held_after = (monotonicNowNs() - stopped) * 1e-9;
+  const std::uint64_t heartbeats_at_stop = robot.endpoint.statistics().heartbeats_received;
+  UdpRobotStatistics s;
+  double seen_after = -1;  // s from run()'s return until this thread saw the flag
+  while ((monotonicNowNs() - returned) * 1e-9 < 1.0) {
+    link.keepAlive();
+    s = robot.endpoint.statistics();
+    if (s.holding) {
+      seen_after = (monotonicNowNs() - returned) * 1e-9;
       break;
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+  ASSERT_TRUE(s.holding) << "the robot never held";
   const Eigen::VectorXd q_hold = robot.sim.q();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   robot.halt();
   const double hold_drift = (robot.sim.q() - q_hold).cwiseAbs().maxCoeff();
-  std::cout << "robot held " << held_after * 1e3 << " ms after the executor stopped (timeout "
-            << robot_options.command_timeout * 1e3 << " ms); drift over the next 0.5 s " << hold_drift << " rad\n";
-  ASSERT_GE(held_after, 0.0) << "the robot never held";
-  EXPECT_LT(held_after, robot_options.command_timeout + 0.03);
-  EXPECT_EQ(robot.endpoint.statistics().hold_events, 1u);
+
+  const double timeout = robot_options.command_timeout;
+  const std::int64_t sent = r.link.last_command_sent_ns;
+  const double held_after = (s.last_hold_entry_ns - sent) * 1e-9;
+  const double delivery = (s.last_command_arrival_ns - sent) * 1e-9;
+  const double read_late = (s.last_command_read_ns - s.last_command_arrival_ns) * 1e-9;
+  const double cycle_gap = (s.last_hold_entry_ns - s.check_before_hold_ns) * 1e-9;
+  std::cout << "robot held " << held_after * 1e3 << " ms after the executor's last command (timeout " << timeout * 1e3
+            << " ms; its loop checked " << cycle_gap * 1e3 << " ms before); command delivered in " << delivery * 1e6
+            << " us, read " << read_late * 1e3 << " ms after arrival; run() returned " << (returned - sent) * 1e-6
+            << " ms after the last send; hold seen by the test " << seen_after * 1e3 << " ms after run() returned; "
+            << s.heartbeats_received - heartbeats_at_stop << " heartbeats meanwhile; drift over the next 0.5 s "
+            << hold_drift << " rad\n";
+  // The robot's newest command is the executor's last one: nothing was sent after run() returned.
+  EXPECT_EQ(s.last_command_sequence, r.commands_sent);
+  EXPECT_EQ(r.link.commands_sent, r.commands_sent);
+  EXPECT_GT(s.heartbeats_received, heartbeats_at_stop);
+  EXPECT_LT(std::abs(delivery), 1e-3) << "loopback delivery (kernel timestamp against the send)";
+  // Not before the timeout, and at the robot's first check after it: its previous cycle had not timed out.
+  EXPECT_GT(held_after, timeout - 1e-3);
+  EXPECT_LE((s.check_before_hold_ns - s.last_command_arrival_ns) * 1e-9, timeout);
+  EXPECT_LE(held_after, timeout + cycle_gap + 1e-3);
+  EXPECT_EQ(s.hold_events, 1u);
   EXPECT_LT(hold_drift, 0.02);
 }
 

@@ -14,6 +14,7 @@ namespace marmot::executor {
 /// Counters of a network link (zero for in-process backends).
 struct LinkStatistics {
   std::uint64_t commands_sent = 0;
+  std::int64_t last_command_sent_ns = 0;  ///< monotonicNowNs() when the newest command was sent (0: none)
   std::uint64_t heartbeats_sent = 0;
   std::uint64_t send_errors = 0;
   std::uint64_t states_received = 0;
@@ -38,8 +39,9 @@ class JointController {
   /// Sends (or applies) one command. For a simulator in process this advances the simulation by
   /// one controller period.
   virtual void writeCommand(const CommandFrame& command) = 0;
-  /// Called while the executor waits for the first state or holds without streaming (a network
-  /// backend sends a heartbeat so the robot knows where to send its state).
+  /// Called while the executor waits for the robot's first state (a network backend sends a
+  /// heartbeat so the robot knows where to send its state). Not a command: it never keeps a robot
+  /// out of its hold.
   virtual void keepAlive() {}
   virtual LinkStatistics linkStatistics() const { return {}; }
   /// One line naming the backend, e.g. "MuJoCo in process (planar_arm.urdf)".

@@ -5,7 +5,9 @@
 // applies the newest command for one period, and sends its state to the last sender.
 // If no valid command arrives for `command_timeout`, it holds: position at the measurement taken
 // when the timeout expired, with hold stiffness and damping and gravity compensated. A new command
-// ends the hold.
+// ends the hold. The timeout counts from the kernel's arrival time of the newest command, not from
+// when the loop read it: a loop delayed by the machine does not extend it (it holds in its first
+// cycle after arrival + timeout). Heartbeats never end or postpone a hold.
 
 #include <atomic>
 #include <mutex>
@@ -39,6 +41,12 @@ struct UdpRobotStatistics {
   protocol::RejectCounters rejects;
   bool holding = true;
   double last_hold_entry_time = -1;      ///< simulation time of the last entry into hold
+  std::uint32_t last_command_sequence = 0;  ///< of the newest command applied
+  // Times on the monotonicNowNs() scale, for real-time runs (0: not yet):
+  std::int64_t last_command_arrival_ns = 0;  ///< when the newest command reached the socket (kernel)
+  std::int64_t last_command_read_ns = 0;     ///< when the loop read it (later if the loop was delayed)
+  std::int64_t last_hold_entry_ns = 0;       ///< when the loop entered its last hold
+  std::int64_t check_before_hold_ns = 0;     ///< the previous cycle's timeout check (not yet timed out)
   std::string text() const;
 };
 
@@ -54,7 +62,7 @@ class UdpRobotEndpoint {
   UdpRobotStatistics statistics() const;
 
  private:
-  void handlePacket(std::span<const std::uint8_t> packet, const UdpEndpoint& from);
+  void handlePacket(std::span<const std::uint8_t> packet, const UdpEndpoint& from, std::int64_t arrival_ns);
 
   MujocoSimulation& sim_;
   UdpRobotEndpointOptions options_;
@@ -71,6 +79,7 @@ class UdpRobotEndpoint {
   std::vector<JointCommand> hold_command_;
   std::uint32_t state_sequence_ = 0;
   std::vector<std::uint8_t> buffer_;
+  std::int64_t previous_check_ns_ = 0;  // when the previous cycle had emptied the socket and checked
 };
 
 }  // namespace marmot::executor

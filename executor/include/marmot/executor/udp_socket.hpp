@@ -33,8 +33,10 @@ class UdpSocket {
   bool sendTo(std::span<const std::uint8_t> bytes, const UdpEndpoint& to);
   /// One datagram if one is waiting (non-blocking), with its sender; nullopt otherwise.
   /// Returns the size received (datagrams larger than the buffer are truncated and flagged by
-  /// returning buffer.size() + 1).
-  std::optional<std::size_t> receive(std::span<std::uint8_t> buffer, UdpEndpoint* from = nullptr);
+  /// returning buffer.size() + 1). `arrival_ns`: when the kernel queued the datagram on this socket
+  /// (SO_TIMESTAMPNS), on the CLOCK_MONOTONIC scale of monotonicNowNs(); not when it was read.
+  std::optional<std::size_t> receive(std::span<std::uint8_t> buffer, UdpEndpoint* from = nullptr,
+                                     std::int64_t* arrival_ns = nullptr);
   /// Waits up to timeout_s for a datagram to be readable.
   bool waitReadable(double timeout_s);
   const std::string& lastError() const { return last_error_; }
