@@ -14,6 +14,7 @@ add_executable(marmot
   commands/list_command.cpp
   commands/solve_command.cpp
   commands/marm_urdf_command.cpp
+  commands/report_command.cpp
   common/json_output.cpp
   common/model_loading.cpp
   common/number_list.cpp)

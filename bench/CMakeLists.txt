@@ -24,3 +24,8 @@ target_link_libraries(bench_dynamics PRIVATE marmot::dynamics marmot_mujoco_supp
 add_executable(bench_ocp bench_ocp.cpp)
 target_compile_options(bench_ocp PRIVATE -Wall -Wextra)
 target_link_libraries(bench_ocp PRIVATE marmot::problems marmot::solvers)
+
+# bench_marm: the MARM scenarios with each backend (docs/benchmarks.md).
+add_executable(bench_marm bench_marm.cpp)
+target_compile_options(bench_marm PRIVATE -Wall -Wextra)
+target_link_libraries(bench_marm PRIVATE marmot::problems marmot::solvers)

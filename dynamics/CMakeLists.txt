@@ -3,6 +3,7 @@ marmot_add_library(dynamics
     src/arkode_integrator.cpp
     src/checks.cpp
     src/configuration.cpp
+    src/contact_balance.cpp
     src/cvodes_integrator.cpp
     src/explicit_integrators.cpp
     src/instantiate_double.cpp

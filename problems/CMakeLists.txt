@@ -2,6 +2,8 @@
 marmot_add_library(problems
   SOURCES
     src/registry.cpp
+    src/contact_trajectory.cpp
+    src/trajectory_report.cpp
     src/integrators.cpp
     src/double_integrator.cpp
     src/min_time_double_integrator.cpp
@@ -10,8 +12,10 @@ marmot_add_library(problems
     src/goddard.cpp
     src/marm/marm_parameters.cpp
     src/marm/marm_posture.cpp
+    src/marm/marm_scenarios.cpp
     src/marm/marm_urdf.cpp
     src/marm/single_stance.cpp
+    src/marm/single_stance_report.cpp
     src/marm/solid_inertia.cpp
     src/marm/urdf_writer.cpp
   PUBLIC_DEPS marmot::solvers marmot::constraints)

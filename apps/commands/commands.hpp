@@ -17,5 +17,7 @@ void addListCommand(CLI::App& app);
 void addSolveCommand(CLI::App& app);
 /// `marmot marm-urdf`: the URDF of the MARM robot for a variant, link lengths and payload.
 void addMarmUrdfCommand(CLI::App& app);
+/// `marmot report <trajectory>`: a solved trajectory's figures against their limits.
+void addReportCommand(CLI::App& app);
 
 }  // namespace marmot::cli

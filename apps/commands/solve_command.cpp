@@ -70,7 +70,7 @@ void runSolve(const SolveRequest& req) {
     meta.outputs = outputs;
     if (result.status == solvers::Status::InvalidProblem)
       throw std::runtime_error("no trajectory to write to '" + req.out + "': " + result.message);
-    ocp::writeTrajectory(req.out, result.solution, meta);
+    ocp::writeTrajectory(req.out, built.trajectory ? built.trajectory(result.solution) : result.solution, meta);
   }
 
   if (req.json) {
@@ -133,8 +133,8 @@ void addSolveCommand(CLI::App& app) {
   solve->add_option("problem", req->problem, "Problem name (marmot list)")->required();
   solve->add_option("--solver", req->solver, "ceres, nlopt, nlopt-<algorithm>, ipopt")->capture_default_str();
   solve->add_option("--integrator", req->integrator,
-                    "rk4, euler, semi-implicit-euler, cvodes, cvodes-adams, arkode")
-      ->capture_default_str();
+                    "rk4, euler, semi-implicit-euler, cvodes, cvodes-adams, arkode (default: the problem's; "
+                    "quasi-static problems take none)");
   solve->add_option("--nodes", req->nodes, "Number of intervals N (default: the problem's)")
       ->check(CLI::PositiveNumber);
   solve->add_option("--out", req->out, "Write the trajectory: FILE (CSV) and FILE.json (docs/formats.md)");

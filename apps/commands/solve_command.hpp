@@ -20,7 +20,7 @@ struct NotSolvedError : std::runtime_error {
 struct SolveRequest {
   std::string problem;
   std::string solver = "ceres";
-  std::string integrator = "rk4";
+  std::string integrator;  ///< empty: the problem's default
   int nodes = 0;  ///< 0: the problem's default
   std::string out;
   bool json = false;

@@ -216,7 +216,19 @@ CollisionModel::CollisionModel(Model model, std::vector<CollisionGeometry> geome
     : model_(std::move(model)),
       geometries_(std::move(geometries)),
       distance_tolerance_(options.distance_tolerance),
-      penetration_tolerance_(options.penetration_tolerance) {
+      penetration_tolerance_(options.penetration_tolerance),
+      activation_distance_(options.activation_distance) {
+  if (!(activation_distance_ > 0.0))
+    throw std::invalid_argument("CollisionModel: activation_distance must be positive (infinite: exact everywhere), got " +
+                                std::to_string(activation_distance_));
+  for (const CollisionGeometry& g : geometries_) {
+    const Vec3<double>& s = g.shape.size;
+    switch (g.shape.type) {
+      case ShapeType::Box: bounding_radius_.push_back(0.5 * s.norm()); break;
+      case ShapeType::Cylinder: bounding_radius_.push_back(std::hypot(s.x(), 0.5 * s.y())); break;
+      case ShapeType::Sphere: bounding_radius_.push_back(s.x()); break;
+    }
+  }
   if (!(distance_tolerance_ > 0.0) || !(penetration_tolerance_ > 0.0))
     throw std::invalid_argument("CollisionModel: distance_tolerance and penetration_tolerance must be positive, got " +
                                 std::to_string(distance_tolerance_) + " and " + std::to_string(penetration_tolerance_));
@@ -389,12 +401,20 @@ void computeDistances(const CollisionModel& model, CollisionData& data, ConstVec
     objects[g].setTransform(toFcl(data.oMg[g]));
     objects[g].computeAABB();
   }
+  const double cap = model.activationDistance();
   for (std::size_t k = 0; k < model.pairs().size(); ++k) {
     const CollisionPair& p = model.pairs()[k];
     const CollisionGeometry& a = geometries[p.first];
     const CollisionGeometry& b = geometries[p.second];
-    data.distances[k] = pairDistance(a.shape, data.oMg[p.first], objects[p.first], b.shape, data.oMg[p.second],
-                                     objects[p.second], model.distanceTolerance(), model.penetrationTolerance());
+    SignedDistance& d = data.distances[k];
+    if (std::isfinite(cap) && (data.oMg[p.first].p - data.oMg[p.second].p).norm() - model.boundingRadius(p.first) -
+                                      model.boundingRadius(p.second) >= cap) {
+      d = SignedDistance{cap, data.oMg[p.first].p, data.oMg[p.second].p, Vec3<double>::Zero()};
+      continue;
+    }
+    d = pairDistance(a.shape, data.oMg[p.first], objects[p.first], b.shape, data.oMg[p.second], objects[p.second],
+                     model.distanceTolerance(), model.penetrationTolerance());
+    if (d.distance > cap) d.distance = cap, d.normal.setZero();
   }
 }
 

@@ -14,6 +14,7 @@ const char* toString(VariableKind k) {
     case VariableKind::Input: return "input";
     case VariableKind::Single: return "single";
     case VariableKind::Parameter: return "parameter";
+    case VariableKind::Derived: return "derived";
   }
   return "?";
 }
@@ -53,6 +54,8 @@ Problem::Problem(int N) : N_(N) {
 VariableRef Problem::addVariable(const std::string& name, VariableKind kind, std::shared_ptr<const StateSpace> space,
                                  std::vector<std::string> names) {
   if (!space) throw std::invalid_argument("Problem: variable '" + name + "' has no state space");
+  if (kind == VariableKind::Derived)
+    throw std::invalid_argument("Problem: variable '" + name + "' cannot be derived (only Solutions hold derived values)");
   for (const Variable& v : variables_)
     if (v.name == name) throw std::invalid_argument("Problem: a variable named '" + name + "' exists already");
   if (names.empty())
@@ -119,6 +122,7 @@ std::vector<int> Problem::variableNodes(int index) const {
   switch (variables_.at(index).kind) {
     case VariableKind::State:
     case VariableKind::Parameter:
+    case VariableKind::Derived:
       for (int k = 0; k <= N_; ++k) out.push_back(k);
       break;
     case VariableKind::Input:

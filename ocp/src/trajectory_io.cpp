@@ -49,7 +49,8 @@ std::string checksum(const std::string& bytes) {
 std::size_t expectedNodes(VariableKind kind, int N) {
   switch (kind) {
     case VariableKind::State:
-    case VariableKind::Parameter: return N + 1;
+    case VariableKind::Parameter:
+    case VariableKind::Derived: return N + 1;
     case VariableKind::Input: return N;
     case VariableKind::Single: return 1;
   }
@@ -168,11 +169,12 @@ bool parseNumber(const std::string& text, double& out) {
 }
 
 VariableKind kindFromString(const std::string& kind, const std::string& file, const std::string& column) {
-  for (VariableKind k : {VariableKind::State, VariableKind::Input, VariableKind::Single, VariableKind::Parameter})
+  for (VariableKind k :
+       {VariableKind::State, VariableKind::Input, VariableKind::Single, VariableKind::Parameter, VariableKind::Derived})
     if (kind == toString(k)) return k;
   throw TrajectoryFormatError(file, 0, 0,
                               "sidecar column '" + column + "' has kind '" + kind +
-                                  "' (expected time, state, input, single or parameter)");
+                                  "' (expected time, state, input, single, parameter or derived)");
 }
 
 /// Reads and checks the sidecar's fields.

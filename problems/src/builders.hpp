@@ -4,6 +4,7 @@
 #include <string>
 
 #include "marmot/problems/problem_spec.hpp"
+#include "marmot/problems/trajectory_report.hpp"
 
 namespace marmot::problems::detail {
 
@@ -12,6 +13,8 @@ BuiltProblem buildMinTimeDoubleIntegrator(const ProblemSettings& settings);
 BuiltProblem buildMinTimeInfeasible(const ProblemSettings& settings);
 BuiltProblem buildCartPole(const ProblemSettings& settings);
 BuiltProblem buildGoddard(const ProblemSettings& settings);
+BuiltProblem buildMarmSingleStance1g(const ProblemSettings& settings);
+std::vector<ReportRow> reportMarmSingleStance1g(const ocp::TrajectoryFile& file);
 
 /// The minimum-time double integrator with the final time bounded above by `max_final_time`
 /// (shared by min-time-double-integrator and min-time-infeasible).

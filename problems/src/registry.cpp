@@ -21,6 +21,10 @@ double BuiltProblem::quantity(const std::string& name, const ocp::Solution& s) c
 BuiltProblem ProblemSpec::build(const ProblemSettings& settings) const {
   ProblemSettings s = settings;
   if (s.nodes == 0) s.nodes = default_nodes;
+  if (s.integrator.empty()) s.integrator = default_integrator;
+  if (default_integrator == "none" && s.integrator != "none")
+    throw std::invalid_argument("problem '" + name + "' is quasi-static (no dynamics to integrate): integrator '" +
+                                s.integrator + "' does not apply (use none or leave it out)");
   BuiltProblem built = builder(s);
   built.integrator = s.integrator;
   return built;
@@ -52,6 +56,10 @@ const std::vector<ProblemSpec>& problemSpecs() {
       {"min-time-infeasible",
        "min-time double integrator with T <= 1.5 forced (T* = 2): infeasible, must never converge", 50,
        detail::buildMinTimeInfeasible},
+      {"marm-single-stance-1g",
+       "MARM single stance under 1 g, quasi-static (paper II-B): limb 2 swings between sockets 1.5 m from the stance "
+       "socket, limb 3 carries the tile; torque, SIROM, self-collision and tilt limits",
+       30, detail::buildMarmSingleStance1g, "none", detail::reportMarmSingleStance1g},
   };
   return specs;
 }

@@ -54,6 +54,27 @@ FlatNlp::FlatNlp(const ocp::Transcription& nlp, Point reference) : nlp_(nlp), re
   }
   chain_.resize(nlp.blocks().size());
   computeBounds();
+
+  // Hessian structure: per instance, the lower triangle over its distinct blocks' columns.
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    HessianLayout h;
+    h.instance = static_cast<int>(i);
+    for (int b : instances[i].blocks)
+      if (b >= 0 && std::find(h.blocks.begin(), h.blocks.end(), b) == h.blocks.end()) h.blocks.push_back(b);
+    if (h.blocks.empty()) continue;
+    std::vector<int> cols;
+    for (int b : h.blocks)
+      for (int c = 0; c < nlp.blocks()[b].ndx; ++c) cols.push_back(nlp.blocks()[b].tangent_offset + c);
+    h.size = static_cast<int>(cols.size());
+    h.first_entry = static_cast<int>(hess_rows_.size());
+    for (int r = 0; r < h.size; ++r)
+      for (int c = 0; c < h.size; ++c)
+        if (cols[r] >= cols[c]) {
+          hess_rows_.push_back(cols[r]);
+          hess_cols_.push_back(cols[c]);
+        }
+    hessian_layout_.push_back(std::move(h));
+  }
 }
 
 void FlatNlp::computeBounds() {
@@ -98,18 +119,121 @@ void FlatNlp::setPoint(const double* z) {
       chain_[i].resize(0, 0);  // identity
       continue;
     }
-    // M = d/dw [ (x̄ ⊕ (z_b + w)) ⊖ x(z) ] at w = 0.
-    const VecX<Jet> xbar = reference_[i].cast<Jet>();
-    const VecX<Jet> xz = x_[i].cast<Jet>();
-    const VecX<Jet> zj = zb.cast<Jet>();
-    chain_[i] = jetJacobian(
-        [&](const VecX<Jet>& w, VecX<Jet>& out) {
-          const VecX<Jet> moved = zj + w;
-          out = b.space->difference(xz, b.space->integrate(xbar, moved));
-        },
-        VecX<double>::Zero(b.ndx), b.ndx);
+    chain_[i] = chainAt(static_cast<int>(i), zb, x_[i]);
   }
   have_point_ = true;
+}
+
+MatX<double> FlatNlp::chainAt(int i, const VecX<double>& zb, const VecX<double>& xb) const {
+  const auto& b = nlp_.blocks()[i];
+  if (b.euclidean || zb.isZero(0.0)) return MatX<double>();
+  // M = d/dw [ (x̄ ⊕ (z_b + w)) ⊖ x(z) ] at w = 0.
+  const VecX<Jet> xbar = reference_[i].cast<Jet>();
+  const VecX<Jet> xz = xb.cast<Jet>();
+  const VecX<Jet> zj = zb.cast<Jet>();
+  return jetJacobian(
+      [&](const VecX<Jet>& w, VecX<Jet>& out) {
+        const VecX<Jet> moved = zj + w;
+        out = b.space->difference(xz, b.space->integrate(xbar, moved));
+      },
+      VecX<double>::Zero(b.ndx), b.ndx);
+}
+
+void FlatNlp::instanceGradient(int instance, const std::vector<int>& blocks, double obj_factor, const double* lambda,
+                               VecX<double>& grad) {
+  const auto& inst = nlp_.instances()[instance];
+  const ocp::Term& term = nlp_.termOf(inst);
+  VecX<double> r;
+  std::vector<MatX<double>> jac;
+  evaluateInZ(inst, r, jac);
+  VecX<double> seed;
+  switch (term.kind) {
+    case TermKind::Residual: seed = 2.0 * obj_factor * term.weight * r; break;
+    case TermKind::Cost: seed = VecX<double>::Constant(1, obj_factor); break;
+    case TermKind::Constraint: seed = Eigen::Map<const VecX<double>>(lambda + inst.row, inst.m); break;
+  }
+  int size = 0;
+  for (int b : blocks) size += nlp_.blocks()[b].ndx;
+  grad.setZero(size);
+  for (std::size_t a = 0; a < inst.blocks.size(); ++a) {
+    const int b = inst.blocks[a];
+    if (b < 0) continue;
+    int offset = 0;
+    for (int s : blocks) {
+      if (s == b) break;
+      offset += nlp_.blocks()[s].ndx;
+    }
+    grad.segment(offset, nlp_.blocks()[b].ndx) += jac[a].transpose() * seed;
+  }
+}
+
+void FlatNlp::hessianValues(const double* z, double obj_factor, const double* lambda, double* values) {
+  setPoint(z);
+  std::fill(values, values + hess_rows_.size(), 0.0);
+  VecX<double> plus, base;
+  MatX<double> H;
+  VecX<double> r;
+  std::vector<MatX<double>> jac;
+  for (const HessianLayout& h : hessian_layout_) {
+    const auto& inst = nlp_.instances()[h.instance];
+    const ocp::Term& term = nlp_.termOf(inst);
+    if (!term.function->hasUsefulCurvature()) continue;
+    if (term.kind == TermKind::Constraint) {
+      // Multipliers of inactive rows are ~0 (interior point: mu / slack): their curvature is
+      // negligible next to the active rows', and skipping them saves most of the evaluations.
+      if (Eigen::Map<const VecX<double>>(lambda + inst.row, inst.m).cwiseAbs().maxCoeff() < 1e-9) continue;
+    } else if (obj_factor == 0.0) {
+      continue;
+    }
+    H.setZero(h.size, h.size);
+    if (term.kind == TermKind::Residual) {
+      // Least squares: the Gauss-Newton Hessian 2 w J^T J (one Jacobian evaluation); the omitted
+      // r ∇²r part vanishes as the residuals do, and regularisation residuals are near-linear.
+      evaluateInZ(inst, r, jac);
+      MatX<double> J = MatX<double>::Zero(inst.m, h.size);
+      for (std::size_t a = 0; a < inst.blocks.size(); ++a) {
+        const int b = inst.blocks[a];
+        if (b < 0) continue;
+        int offset = 0;
+        for (int s : h.blocks) {
+          if (s == b) break;
+          offset += nlp_.blocks()[s].ndx;
+        }
+        J.middleCols(offset, nlp_.blocks()[b].ndx) += jac[a];
+      }
+      H = 2.0 * obj_factor * term.weight * J.transpose() * J;
+    } else {
+      instanceGradient(h.instance, h.blocks, obj_factor, lambda, base);
+    }
+    int col = 0;
+    for (int b : h.blocks) {
+      if (term.kind == TermKind::Residual) break;
+      const auto& block = nlp_.blocks()[b];
+      const VecX<double> x_saved = x_[b];
+      const MatX<double> chain_saved = chain_[b];
+      for (int c = 0; c < block.ndx; ++c, ++col) {
+        // Forward differences of the analytic gradient, step ~ sqrt(eps) relative to z.
+        const double zc = z_[block.tangent_offset + c];
+        const double step = 1.5e-8 * std::max(1.0, std::abs(zc));
+        VecX<double> zb = z_.segment(block.tangent_offset, block.ndx);
+        zb[c] += step;
+        x_[b] = block.euclidean ? VecX<double>(reference_[b] + zb) : block.space->integrate(reference_[b], zb);
+        chain_[b] = chainAt(b, zb, x_[b]);
+        instanceGradient(h.instance, h.blocks, obj_factor, lambda, plus);
+        H.col(col) = (plus - base) / step;
+      }
+      x_[b] = x_saved;
+      chain_[b] = chain_saved;
+    }
+    // Symmetrise and write the lower triangle (global row >= global column), as laid out.
+    std::vector<int> cols;
+    for (int b : h.blocks)
+      for (int c = 0; c < nlp_.blocks()[b].ndx; ++c) cols.push_back(nlp_.blocks()[b].tangent_offset + c);
+    int e = h.first_entry;
+    for (int r = 0; r < h.size; ++r)
+      for (int c = 0; c < h.size; ++c)
+        if (cols[r] >= cols[c]) values[e++] += 0.5 * (H(r, c) + H(c, r));
+  }
 }
 
 void FlatNlp::evaluateInZ(const ocp::Transcription::Instance& inst, VecX<double>& value,

@@ -66,6 +66,16 @@ class FlatNlp {
   const std::vector<int>& jacobianRows() const { return jac_rows_; }
   const std::vector<int>& jacobianCols() const { return jac_cols_; }
 
+  /// The Hessian of the Lagrangian  obj_factor f(z) + Σ λ_r c_r(z), lower triangle, in the order of
+  /// hessianRows()/hessianCols() (entries may repeat: they are summed). Per instance: residuals
+  /// give their Gauss-Newton part 2 w JᵀJ; costs and constraints forward differences of their
+  /// analytic (or Jet) gradient over the instance's own tangent columns (1 + tangent size Jacobian
+  /// evaluations); constraint instances whose multipliers are all below 1e-9 are skipped.
+  void hessianValues(const double* z, double obj_factor, const double* lambda, double* values);
+  int numHessianEntries() const { return static_cast<int>(hess_rows_.size()); }
+  const std::vector<int>& hessianRows() const { return hess_rows_; }
+  const std::vector<int>& hessianCols() const { return hess_cols_; }
+
   /// Largest violation of the row bounds and of the variable bounds at z.
   double violation(const double* z);
 
@@ -85,6 +95,20 @@ class FlatNlp {
   /// Jacobian of the instance in z (one m x ndx matrix per argument, chained through M).
   void evaluateInZ(const ocp::Transcription::Instance& inst, VecX<double>& value, std::vector<MatX<double>>& jac) const;
   void computeBounds();
+  /// M of block i at tangent increment z_b around the reference (empty: identity).
+  MatX<double> chainAt(int i, const VecX<double>& zb, const VecX<double>& xb) const;
+  /// Gradient in z of one instance's Lagrangian share, over its distinct blocks (stacked).
+  void instanceGradient(int instance, const std::vector<int>& blocks, double obj_factor, const double* lambda,
+                        VecX<double>& grad);
+  /// Per instance (all kinds): distinct blocks, and where its Hessian entries start.
+  struct HessianLayout {
+    int instance = 0;
+    std::vector<int> blocks;
+    int size = 0;  ///< stacked tangent size
+    int first_entry = 0;
+  };
+  std::vector<HessianLayout> hessian_layout_;
+  std::vector<int> hess_rows_, hess_cols_;
 
   const ocp::Transcription& nlp_;
   Point reference_;

@@ -7,8 +7,8 @@
 
 namespace marmot::solvers::detail {
 
-IpoptProblem::IpoptProblem(FlatNlp& flat, const Options& options)
-    : flat_(flat), options_(options), start_(std::chrono::steady_clock::now()) {}
+IpoptProblem::IpoptProblem(FlatNlp& flat, const Options& options, bool exact_hessian)
+    : flat_(flat), options_(options), exact_hessian_(exact_hessian), start_(std::chrono::steady_clock::now()) {}
 
 // An exception must not cross Ipopt's C++ frames: an evaluation that throws (a term not finite at a
 // trial point) returns false, which makes Ipopt shorten the step; the first message is kept.
@@ -28,7 +28,7 @@ bool IpoptProblem::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& 
   n = flat_.numVariables();
   m = flat_.numConstraints();
   nnz_jac_g = flat_.numJacobianEntries();
-  nnz_h_lag = 0;
+  nnz_h_lag = exact_hessian_ ? flat_.numHessianEntries() : 0;
   index_style = C_STYLE;
   return true;
 }
@@ -72,9 +72,16 @@ bool IpoptProblem::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt:
   return guarded([&] { flat_.jacobianValues(x, values); });
 }
 
-bool IpoptProblem::eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number, Ipopt::Index, const Ipopt::Number*,
-                          bool, Ipopt::Index, Ipopt::Index*, Ipopt::Index*, Ipopt::Number*) {
-  return false;  // hessian_approximation = limited-memory
+bool IpoptProblem::eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
+                          const Ipopt::Number* lambda, bool, Ipopt::Index nele_hess, Ipopt::Index* iRow,
+                          Ipopt::Index* jCol, Ipopt::Number* values) {
+  if (!exact_hessian_) return false;  // hessian_approximation = limited-memory
+  if (values == nullptr) {
+    std::copy_n(flat_.hessianRows().data(), nele_hess, iRow);
+    std::copy_n(flat_.hessianCols().data(), nele_hess, jCol);
+    return true;
+  }
+  return guarded([&] { flat_.hessianValues(x, obj_factor, lambda, values); });
 }
 
 bool IpoptProblem::intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value,

@@ -17,7 +17,9 @@ namespace marmot::solvers::detail {
 
 class IpoptProblem final : public Ipopt::TNLP {
  public:
-  IpoptProblem(FlatNlp& flat, const Options& options);
+  /// exact_hessian: eval_h gives FlatNlp::hessianValues (finite differences of the instance
+  /// gradients); otherwise Ipopt runs with hessian_approximation = limited-memory.
+  IpoptProblem(FlatNlp& flat, const Options& options, bool exact_hessian);
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override;
@@ -66,6 +68,7 @@ class IpoptProblem final : public Ipopt::TNLP {
 
   FlatNlp& flat_;
   const Options& options_;
+  bool exact_hessian_ = false;
   std::chrono::steady_clock::time_point start_;
   std::vector<double> z_final_;
   std::vector<IterationRecord> log_;

@@ -1,5 +1,10 @@
 // Ipopt backend (3.11, MUMPS): interior point on the flat view of the transcription, sparse
-// constraint Jacobian, limited-memory Hessian approximation.
+// constraint Jacobian. Hessian of the Lagrangian (Options::algorithm): "exact" (the default) from
+// central differences of each term instance's analytic/Jet gradient (FlatNlp::hessianValues:
+// block-sparse, 2 × instance tangent size Jacobian evaluations per instance), or
+// "limited-memory" (L-BFGS). With a limited-memory Hessian Ipopt needed 500+ iterations on
+// problems with strongly curved constraints (the MARM torque limits); the exact one converges in
+// tens.
 //
 // Converged means the requested tolerances hold at the answer, in Ipopt's unscaled measures:
 //   |∇f + Jᵀλ - z|_inf <= optimality_tolerance   (dual_inf_tol; Ipopt's default is 1)
@@ -77,7 +82,8 @@ void setOption(Ipopt::IpoptApplication& app, const std::string& name, const std:
 
 class IpoptSolver final : public Solver {
  public:
-  std::string name() const override { return "ipopt"; }
+  explicit IpoptSolver(std::string hessian) : hessian_(std::move(hessian)) {}
+  std::string name() const override { return hessian_ == "exact" ? "ipopt" : "ipopt-lbfgs"; }
 
  protected:
   Result doSolve(const ocp::Transcription& nlp, ocp::Transcription::Point& x, const Options& options) override {
@@ -87,7 +93,17 @@ class IpoptSolver final : public Solver {
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     setOption(*app, "print_level", options.verbosity >= 2 ? 5 : 0);
     setOption(*app, "sb", std::string("yes"));  // no banner
-    setOption(*app, "hessian_approximation", std::string("limited-memory"));
+    std::string hessian = options.algorithm.empty() ? hessian_ : options.algorithm;
+    if (hessian != "exact" && hessian != "limited-memory")
+      throw std::invalid_argument("Ipopt: unknown algorithm '" + hessian + "' (known: exact, limited-memory)");
+    // Dynamics integrated by an adaptive integrator have no usable second derivatives, and a
+    // Hessian without the dynamics' curvature is worse than L-BFGS: use L-BFGS for the problem.
+    bool adaptive_dynamics = false;
+    for (const ocp::Term& t : nlp.problem().terms())
+      if (t.is_dynamics && !t.function->hasUsefulCurvature()) adaptive_dynamics = true;
+    const bool fell_back = hessian == "exact" && adaptive_dynamics;
+    if (fell_back) hessian = "limited-memory";
+    setOption(*app, "hessian_approximation", hessian);
     setOption(*app, "tol", options.optimality_tolerance);
     setOption(*app, "constr_viol_tol", options.constraint_tolerance);
     setOption(*app, "dual_inf_tol", options.optimality_tolerance);
@@ -104,7 +120,7 @@ class IpoptSolver final : public Solver {
     if (app->Initialize("") != Ipopt::Solve_Succeeded)  // "": do not read an ipopt.opt lying around
       throw std::logic_error("Ipopt: initialisation failed");
 
-    Ipopt::SmartPtr<detail::IpoptProblem> problem = new detail::IpoptProblem(flat, options);
+    Ipopt::SmartPtr<detail::IpoptProblem> problem = new detail::IpoptProblem(flat, options, hessian == "exact");
     const Ipopt::ApplicationReturnStatus code = app->OptimizeTNLP(problem);
 
     Result result;
@@ -119,6 +135,7 @@ class IpoptSolver final : public Solver {
       mapped = {Status::Converged, "stopped at the acceptable level, but the final point meets the requested tolerances"};
     result.status = mapped.status;
     result.message = std::string("Ipopt: ") + mapped.text;
+    if (fell_back) result.message += " (limited-memory Hessian: the dynamics use an adaptive integrator)";
     char measured[200];
     std::snprintf(measured, sizeof measured,
                   "; final dual infeasibility %.3g, complementarity %.3g (tolerance %.3g), constraint violation %.3g "
@@ -142,10 +159,18 @@ class IpoptSolver final : public Solver {
                       std::to_string(counts.jacobian) + " Jacobian evaluations";
     return result;
   }
+
+ private:
+  std::string hessian_;
 };
 
 }  // namespace
 
-std::unique_ptr<Solver> makeIpoptSolver() { return std::make_unique<IpoptSolver>(); }
+std::unique_ptr<Solver> makeIpoptSolver() { return std::make_unique<IpoptSolver>("exact"); }
+std::unique_ptr<Solver> makeIpoptSolver(const std::string& hessian) {
+  if (hessian != "exact" && hessian != "limited-memory")
+    throw std::invalid_argument("Ipopt: unknown Hessian '" + hessian + "' (known: exact, limited-memory)");
+  return std::make_unique<IpoptSolver>(hessian);
+}
 
 }  // namespace marmot::solvers

@@ -16,6 +16,7 @@ std::vector<std::string> solverNames() {
 #endif
 #ifdef MARMOT_HAVE_IPOPT_BACKEND
   names.push_back("ipopt");
+  names.push_back("ipopt-lbfgs");
 #endif
   return names;
 }
@@ -30,6 +31,7 @@ std::unique_ptr<Solver> makeSolver(const std::string& name) {
 #endif
 #ifdef MARMOT_HAVE_IPOPT_BACKEND
   if (name == "ipopt") return makeIpoptSolver();
+  if (name == "ipopt-lbfgs") return makeIpoptSolver("limited-memory");
 #endif
   std::string known;
   for (const std::string& n : solverNames()) known += (known.empty() ? "" : ", ") + n;

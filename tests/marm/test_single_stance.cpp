@@ -1,80 +1,133 @@
-// The MARM single-stance scenario (problems/marm/single_stance.hpp) as built, before any solve:
-// socket geometry, the initial guess (stance foot on S0, swing foot on S1, pivot to S2), the terms
-// it holds, and every term's Jacobian against finite differences at the guess.
+// The MARM single-stance scenario (problems/marm/single_stance.hpp, registry name
+// marm-single-stance-1g): the problem as built (sockets, the least-effort start posture, the
+// pivot guess, every term's Jacobian against finite differences), then a solve with the default
+// backend: converged within every limit, and the dumped trajectory's inverse dynamics consistent
+// with dynamics/ (tau recomputed from q, v, a, f; free-flyer rows below 1e-6).
+//
+// Building runs the start-posture search (a few small Ipopt solves); each TEST builds once.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 
 #include "marmot/dynamics/kinematics.hpp"
+#include "marmot/dynamics/rnea.hpp"
 #include "marmot/ocp/derivative_check.hpp"
+#include "marmot/ocp/trajectory_io.hpp"
 #include "marmot/ocp/transcription.hpp"
+#include "marmot/problems/contact_trajectory.hpp"
+#include "marmot/problems/marm/marm_scenarios.hpp"
 #include "marmot/problems/marm/marm_urdf.hpp"
 #include "marmot/problems/marm/single_stance.hpp"
+#include "marmot/problems/problem_spec.hpp"
+#include "marmot/solvers/solver.hpp"
 
 namespace marmot::marm {
 namespace {
 
-class SingleStance : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    SingleStanceSettings s;
-    s.nodes = 6;
-    built_ = new SingleStanceProblem(buildSingleStance(MarmParameters::preset(MarmPreset::Final), s));
-  }
-  static void TearDownTestSuite() { delete built_; }
-  static SingleStanceProblem* built_;
-};
-SingleStanceProblem* SingleStance::built_ = nullptr;
+TEST(SingleStance, BuiltProblemHasTheSocketsAFeasibleStartAndExactDerivatives) {
+  SingleStanceSettings s;
+  s.nodes = 6;
+  const SingleStanceProblem built = buildSingleStance(singleStanceParameters(), s);
+  // Sockets: an equilateral triangle of 1.5 m sides on the ground.
+  EXPECT_NEAR((built.s1 - built.s0).norm(), 1.5, 1e-12);
+  EXPECT_NEAR((built.s2 - built.s0).norm(), 1.5, 1e-12);
+  EXPECT_NEAR((built.s2 - built.s1).norm(), 1.5, 1e-12);
+  EXPECT_NEAR(built.s1.z(), 0.0, 1e-15);
+  EXPECT_NEAR(built.model->totalMass(), 94.4 + 12.0, 1e-9);  // the tile rides on limb 3
 
-TEST_F(SingleStance, SocketsAreAdjacentOnTheLattice) {
-  EXPECT_NEAR((built_->s1 - built_->s0).norm(), 1.5, 1e-12);
-  EXPECT_NEAR((built_->s2 - built_->s0).norm(), 1.5, 1e-12);
-  EXPECT_NEAR((built_->s2 - built_->s1).norm(), 1.5, 1e-12);
-  EXPECT_NEAR(built_->s1.z(), 0.0, 1e-15);
-}
+  // The least-effort start posture holds the robot within the URDF efforts (co-designed links).
+  std::cout << "[ start    ] effort ratio " << built.start.effort_ratio << " (" << built.start.worst_joint << "), "
+            << built.start.converged << "/" << built.start.starts << " starts converged\n";
+  EXPECT_LT(built.start.effort_ratio, 1.0);
+  EXPECT_GE(built.start.converged, 1);
 
-TEST_F(SingleStance, GuessKeepsTheStanceFootLockedAndStartsTheSwingFootOnS1) {
-  const ocp::Transcription nlp(*built_->problem);
+  // The guess: start and goal postures exact (the pivot about S0 is a rigid rotation about the
+  // vertical), the blend towards the lifted posture in between nearly so.
+  const ocp::Transcription nlp(*built.problem);
   const ocp::Solution guess = nlp.solution(nlp.initialPoint());
-  EXPECT_LT(guess.term("stance_lock").maxViolation(), 1e-6);
+  const ocp::TermReport& lock = guess.term("stance_lock");
+  EXPECT_LT(lock.violation.front(), 1e-6);
+  EXPECT_LT(lock.violation.back(), 1e-6);
+  EXPECT_LT(lock.maxViolation(), 1e-2);
   EXPECT_LT(guess.term("swing_start").maxViolation(), 1e-6);
-  // The pivot carries limb 2 to S2 at the last node, but on the ground: the clearance is what the
-  // optimiser must add.
-  EXPECT_LT(guess.term("swing_goal").maxViolation(), 1e-3);
-  EXPECT_GT(guess.term("swing_clearance").maxViolation(), 0.05);
-  const Model& m = *built_->model;
-  EXPECT_NEAR(m.totalMass(), 94.4 + 12.0, 1e-9);  // the tile rides on limb 3
-  for (const char* t : {"joint_torque", "sirom_limits", "base_tilt", "self_collision", "joint_motion",
-                        "wrench_regularisation"})
-    EXPECT_NO_THROW(guess.term(t)) << t;
-}
+  EXPECT_LT(guess.term("swing_goal").maxViolation(), 1e-6);
+  EXPECT_LT(guess.term("joint_torque").violation.front(), 2.0);  // N m: within (1 - reserve) x effort + the start's slack
+  // Node times: the cosine law s(t) = (1 - cos(pi t / T)) / 2 over the duration, so the path
+  // (one node per step of s) spends longer on the first step than on a middle one.
+  EXPECT_NEAR(guess.times.back(), s.duration, 1e-12);
+  EXPECT_NEAR(guess.times[1], s.duration * std::acos(1.0 - 2.0 / 6) / M_PI, 1e-12);
+  EXPECT_GT(guess.times[1] - guess.times[0], guess.times[4] - guess.times[3]);
 
-// Self-collision is left out: at this guess (level base, tile level on limb 3) some pairs face
-// each other with parallel flat cylinder faces, where the nearest points are not unique and the
-// distance has a kink, so central differences and the witness-point Jacobian disagree by up to
-// ~6 % on those columns (measured; tests/constraints checks the term where it is smooth).
-TEST_F(SingleStance, EveryTermsJacobianMatchesFiniteDifferencesAtTheGuess) {
-  const ocp::Transcription nlp(*built_->problem);
+  // Every term's Jacobian against central differences, except self-collision (checked where it
+  // is smooth in tests/constraints: parallel faces give the distance a kink).
   ocp::DerivativeCheckOptions options;
   options.tolerance = 1e-5;
-  for (const ocp::Term& t : built_->problem->terms())
+  for (const ocp::Term& t : built.problem->terms())
     if (t.name != "self_collision") options.terms.push_back(t.name);
   const ocp::DerivativeCheckReport report = ocp::checkDerivatives(nlp, nlp.initialPoint(), options);
   EXPECT_TRUE(report.ok) << report.summary();
   EXPECT_GT(report.columns_checked, 1000);
 }
 
-TEST_F(SingleStance, GuessIsClearOfSelfCollision) {
-  const ocp::Transcription nlp(*built_->problem);
-  const ocp::Solution guess = nlp.solution(nlp.initialPoint());
-  const ocp::TermReport& c = guess.term("self_collision");
-  double worst = std::numeric_limits<double>::infinity();
-  for (const VecX<double>& d : c.values) worst = std::min(worst, d.minCoeff());
-  std::cout << "[ guess    ] smallest self-collision distance " << worst << " m\n";
-  EXPECT_GT(worst, 0.0);  // no penetration at the guess
-  EXPECT_EQ(c.nodes.size(), 7u);
+TEST(SingleStance, SolvesWithinEveryLimitAndDumpsConsistentInverseDynamics) {
+  const problems::ProblemSpec& spec = problems::findProblem("marm-single-stance-1g");
+  const problems::BuiltProblem built = spec.build({10, ""});
+  EXPECT_EQ(built.integrator, "none");
+  solvers::Options options;
+  const solvers::Result r = solvers::makeSolver("ipopt")->solve(*built.problem, options);
+  std::cout << "[ solve    ] " << solvers::toString(r.status) << " cost " << r.cost << " violation " << r.max_violation
+            << " iterations " << r.iterations << " time " << r.time_s << " s\n";
+  ASSERT_EQ(r.status, solvers::Status::Converged) << r.message;
+  EXPECT_LE(r.max_violation, 1e-6);
+
+  // The dump: q, w, and the Derived v, a, tau, f_arm_1_TCP on every node.
+  const ocp::Solution traj = built.trajectory(r.solution);
+  const SingleStanceSetup setup = singleStanceSetup(singleStanceParameters(), SingleStanceSettings{});
+  const Model& m = *setup.model;
+  const auto &q = traj["q"], &v = traj["v"], &a = traj["a"], &tau = traj["tau"], &f = traj["f_arm_1_TCP"];
+  ASSERT_EQ(q.size(), 11u);
+  EXPECT_TRUE(v.front().isZero(0.0));
+  EXPECT_TRUE(v.back().isZero(0.0));
+  Data<double> data(m);
+  double tau_error = 0.0, base_residual = 0.0;
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    // Independent of balanceContactWrenches: RNEA with the dumped wrench as an external force.
+    const std::vector<FrameWrench<double>> fext = {
+        {m.frameIndex(marmTcpFrame(1)), Force<double>(f[k].head<3>(), f[k].tail<3>()), ReferenceFrame::Local}};
+    const VecX<double> recomputed = rnea<double>(m, data, q[k], v[k], a[k], fext);
+    tau_error = std::max(tau_error, (recomputed - tau[k]).cwiseAbs().maxCoeff());
+    base_residual = std::max(base_residual, recomputed.head<6>().cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(tau_error, 1e-9);
+  EXPECT_LT(base_residual, 1e-6);
+
+  // Written and read back, the report holds every figure within its limit: hip and knee <= 200,
+  // wrist <= 100 N m, SIROM loads, collision margin, tilt, clearance.
+  const std::string path = (std::filesystem::temp_directory_path() / "marmot_single_stance_test.csv").string();
+  ocp::TrajectoryMetadata meta;
+  meta.problem = spec.name;
+  meta.status = solvers::toString(r.status);
+  ocp::writeTrajectory(path, traj, meta);
+  const problems::TrajectoryReport report = problems::reportTrajectory(ocp::readTrajectory(path));
+  std::filesystem::remove(path);
+  std::filesystem::remove(path + ".json");
+  int torque_rows = 0, sirom_rows = 0;
+  for (const problems::ReportRow& row : report.rows) {
+    EXPECT_TRUE(row.within()) << row.group << " / " << row.name << ": " << row.value << " vs " << row.limit << " ("
+                              << row.detail << ")";
+    if (row.group == "joint torque") {
+      ++torque_rows;
+      const bool wrist = row.name.back() >= '4';  // arm_i_joint_4..6: the wrist/ankle modules
+      EXPECT_LE(row.value, wrist ? 100.0 : 200.0) << row.name;
+    }
+    if (row.group.rfind("SIROM", 0) == 0) ++sirom_rows;
+  }
+  EXPECT_EQ(torque_rows, 18);
+  EXPECT_EQ(sirom_rows, 5);
+  EXPECT_TRUE(report.withinLimits());
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ VecX<double> rhsFromEulerDefect(const Transcription& nlp, Transcription::Point& 
 
 TEST(ProblemRegistry, ListsEveryProblemOnceAndRefusesUnknownNames) {
   const std::vector<std::string> expected = {"double-integrator", "min-time-double-integrator", "cart-pole", "goddard",
-                                             "min-time-infeasible"};
+                                             "min-time-infeasible", "marm-single-stance-1g"};
   EXPECT_EQ(problemNames(), expected);
   for (const ProblemSpec& s : problemSpecs()) {
     EXPECT_FALSE(s.description.empty()) << s.name;
@@ -54,7 +54,21 @@ TEST(ProblemRegistry, ListsEveryProblemOnceAndRefusesUnknownNames) {
 }
 
 TEST(ProblemRegistry, BuildsWithEveryIntegratorItAcceptsAndNamesTheOthers) {
-  for (const ProblemSpec& spec : problemSpecs())
+  for (const ProblemSpec& spec : problemSpecs()) {
+    if (spec.default_integrator == "none") {
+      // Quasi-static: no dynamics, every integrator name is refused (naming it), "none" and the
+      // default build. The build itself is tested with the scenario (tests/marm).
+      for (const std::string& integrator : integratorNames()) {
+        try {
+          spec.build({10, integrator});
+          ADD_FAILURE() << spec.name << " accepted integrator " << integrator;
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find(integrator), std::string::npos) << e.what();
+          EXPECT_NE(std::string(e.what()).find("quasi-static"), std::string::npos) << e.what();
+        }
+      }
+      continue;
+    }
     for (const std::string& integrator : integratorNames()) {
       const bool second_order = spec.name.find("double-integrator") != std::string::npos ||
                                 spec.name == "min-time-infeasible";
@@ -79,6 +93,7 @@ TEST(ProblemRegistry, BuildsWithEveryIntegratorItAcceptsAndNamesTheOthers) {
       EXPECT_FALSE(outputs.empty()) << spec.name;
       if (b.reference) EXPECT_NO_THROW(b.quantity(b.reference->quantity, nlp.solution(x0))) << spec.name;
     }
+  }
   EXPECT_THROW(findProblem("cart-pole").build({10, "leapfrog"}), std::invalid_argument);
   EXPECT_THROW(findProblem("cart-pole").build({-3, "rk4"}), std::invalid_argument);
   EXPECT_THROW(findProblem("min-time-double-integrator").build({1, "rk4"}), std::invalid_argument);

@@ -125,9 +125,31 @@ TEST(IpoptBackend, LogsOneRecordPerIterationAndLimitsIterations) {
 
   o.verbosity = 0;
   o.max_iterations = 3;
-  const Result limited = makeIpoptSolver()->solve(test::doubleIntegratorEnergy(20), o);
+  const Result limited = makeIpoptSolver("limited-memory")->solve(test::doubleIntegratorEnergy(20), o);
   EXPECT_EQ(limited.status, Status::IterationLimit) << limited.message;
   EXPECT_EQ(limited.iterations, 3);
+}
+
+// The default Hessian (finite differences of the terms' gradients) against L-BFGS: the same
+// answer, in fewer iterations; a QP is solved in one Newton step.
+TEST(IpoptBackend, ExactHessianConvergesInFewerIterationsThanLbfgs) {
+  const Options o = tightOptions();
+  const Result exact = makeIpoptSolver()->solve(test::hs071(), o);
+  const Result lbfgs = makeIpoptSolver("limited-memory")->solve(test::hs071(), o);
+  ASSERT_EQ(exact.status, Status::Converged) << exact.message;
+  ASSERT_EQ(lbfgs.status, Status::Converged) << lbfgs.message;
+  EXPECT_NEAR(exact.cost, 17.0140173, 1e-6);  // HS071's published optimum
+  EXPECT_NEAR(exact.cost, lbfgs.cost, 1e-6);
+  EXPECT_LE(exact.iterations, lbfgs.iterations);
+  const Result qp = makeIpoptSolver()->solve(test::doubleIntegratorEnergy(20), o);
+  const Result qp_lbfgs = makeIpoptSolver("limited-memory")->solve(test::doubleIntegratorEnergy(20), o);
+  ASSERT_EQ(qp.status, Status::Converged) << qp.message;
+  ASSERT_EQ(qp_lbfgs.status, Status::Converged) << qp_lbfgs.message;
+  EXPECT_NEAR(qp.cost, qp_lbfgs.cost, 1e-6 * qp.cost);
+  EXPECT_LE(qp.iterations, 2);
+  EXPECT_LT(qp.iterations, qp_lbfgs.iterations);
+  EXPECT_EQ(makeSolver("ipopt-lbfgs")->name(), "ipopt-lbfgs");
+  EXPECT_THROW(makeIpoptSolver("newton"), std::invalid_argument);
 }
 
 TEST(IpoptBackend, WallClockLimitIsReportedAsTimeLimit) {

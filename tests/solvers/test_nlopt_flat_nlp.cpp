@@ -129,6 +129,68 @@ TEST(FlatNlp, Hs071HasOneSidedAndEqualityRows) {
   EXPECT_EQ(flat.counts().gradient, 1);
 }
 
+/// The Hessian triplets as a dense symmetric matrix.
+MatX<double> denseHessian(FlatNlp& flat, const VecX<double>& z, double obj_factor, const VecX<double>& lambda) {
+  std::vector<double> values(flat.numHessianEntries());
+  flat.hessianValues(z.data(), obj_factor, lambda.data(), values.data());
+  MatX<double> H = MatX<double>::Zero(flat.numVariables(), flat.numVariables());
+  for (std::size_t e = 0; e < values.size(); ++e) {
+    const int r = flat.hessianRows()[e], c = flat.hessianCols()[e];
+    EXPECT_GE(r, c) << "lower triangle only";
+    H(r, c) += values[e];
+    if (r != c) H(c, r) += values[e];
+  }
+  return H;
+}
+
+/// ∇_z (obj_factor f + λᵀ c) from the analytic gradient and Jacobian.
+VecX<double> lagrangianGradient(FlatNlp& flat, const VecX<double>& z, double obj_factor, const VecX<double>& lambda) {
+  VecX<double> g(flat.numVariables());
+  flat.objective(z.data(), g.data());
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J(flat.numConstraints(), flat.numVariables());
+  flat.denseJacobian(z.data(), J.data());
+  return obj_factor * g + J.transpose() * lambda;
+}
+
+// The constraint part of the Lagrangian Hessian (obj_factor = 0; the objective's residual terms
+// are Gauss-Newton by design) against central differences of the analytic gradient, on the
+// free-flyer problem away from the reference (RK4 shooting defects through quaternions, a
+// constraint naming one block twice).
+TEST(FlatNlp, ConstraintHessianMatchesFiniteDifferencesOfTheGradient) {
+  const auto space = test::freeBodySpace();
+  ocp::Problem p = test::freeFlyerReorientation(3, space);
+  const auto x = p.variableByName("x");
+  p.addConstraint("twice", ocp::NodeSet::initial(), {x, x.atNode(0)},
+                  ocp::makeTerm(2, [](const auto& in, auto r) {
+                    r[0] = in[0][3] * in[1][4] + in[0][0] * in[0][0];
+                    r[1] = sin(in[0][6]) * in[1][7] - in[1][12];
+                  }),
+                  VecX<double>::Constant(2, -1.0), VecX<double>::Constant(2, 1.0));
+  p.addCost("quaternion_twist", ocp::NodeSet::all(), {x}, ocp::makeTerm(1, [](const auto& in, auto r) {
+              r[0] = in[0][3] * in[0][7] + in[0][5] * in[0][5] + in[0][1] * in[0][10];
+            }));
+  const ocp::Transcription nlp(p);
+  FlatNlp flat(nlp, scrambled(nlp, 0.4));
+  std::srand(5);
+  const VecX<double> z = VecX<double>::Random(flat.numVariables()) * 0.5;
+  const VecX<double> lambda = VecX<double>::Random(flat.numConstraints());
+  for (double obj_factor : {0.0}) {
+    const MatX<double> H = denseHessian(flat, z, obj_factor, lambda);
+    const double h = 1e-6;
+    MatX<double> fd(flat.numVariables(), flat.numVariables());
+    for (int j = 0; j < flat.numVariables(); ++j) {
+      VecX<double> zp = z, zm = z;
+      zp[j] += h;
+      zm[j] -= h;
+      fd.col(j) = (lagrangianGradient(flat, zp, obj_factor, lambda) - lagrangianGradient(flat, zm, obj_factor, lambda)) / (2 * h);
+    }
+    const MatX<double> sym = 0.5 * (fd + fd.transpose());
+    // Forward differences inside hessianValues: ~1e-7 relative to the entries' scale.
+    EXPECT_LT((H - sym).cwiseAbs().maxCoeff(), 1e-5 * (1 + sym.cwiseAbs().maxCoeff()));
+    EXPECT_GT(sym.cwiseAbs().maxCoeff(), 1e-2);  // not a vacuous comparison
+  }
+}
+
 TEST(TestProblems, RestToRestOracleMatchesItsClosedForm) {
   for (int N : {2, 20, 50}) EXPECT_NEAR(test::doubleIntegratorEnergyOptimum(N) * (N * N - 1.0) / (N * N), 12.0, 1e-11);
 }

@@ -15,6 +15,7 @@
 // with enable_signed_distance for overlapping pairs; see CollisionOptions and /work/shared/FACTS.md).
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -82,6 +83,11 @@ struct CollisionOptions {
   /// about this much. Not below ~1e-7: FCL 0.7's EPA aborts the process (an assert compiled into
   /// libfcl.so) on curved shapes at tight tolerances.
   double penetration_tolerance = 1e-6;
+  /// Distances are reported as min(d, activation_distance): a pair whose bounding spheres are
+  /// farther apart than this is not computed at all (its row is the constant cap, its Jacobian
+  /// zero). The cap keeps the function continuous and d >= margin unchanged for any margin below
+  /// it; only the inactive far field is flattened. Infinite (the default): exact everywhere.
+  double activation_distance = std::numeric_limits<double>::infinity();
   /// Receives each warning (also kept in CollisionModel::warnings()). Default: print to stderr.
   std::function<void(const std::string&)> on_warning;
 };
@@ -132,6 +138,9 @@ class CollisionModel {
   const std::vector<std::string>& warnings() const { return warnings_; }
   double distanceTolerance() const { return distance_tolerance_; }
   double penetrationTolerance() const { return penetration_tolerance_; }
+  double activationDistance() const { return activation_distance_; }
+  /// Radius of a sphere about the geometry's origin that contains it.
+  double boundingRadius(int geometry) const { return bounding_radius_[geometry]; }
 
   /// FCL geometries, one per CollisionGeometry (defined in the source file: FCL stays private).
   struct FclShapes;
@@ -144,6 +153,8 @@ class CollisionModel {
   std::vector<std::string> warnings_;
   double distance_tolerance_ = 1e-15;
   double penetration_tolerance_ = 1e-6;
+  double activation_distance_ = std::numeric_limits<double>::infinity();
+  std::vector<double> bounding_radius_;
   std::shared_ptr<const FclShapes> fcl_shapes_;
 };
 
@@ -169,7 +180,8 @@ class CollisionData {
 };
 
 /// Forward kinematics at q (size model.nq), geometry placements, then the signed distance and
-/// nearest points of every active pair into data.distances.
+/// nearest points of every active pair into data.distances: min(d, activation distance); a capped
+/// pair has a zero normal (so a zero Jacobian row).
 void computeDistances(const CollisionModel& model, CollisionData& data, ConstVecRef<double> q);
 
 }  // namespace marmot::constraints

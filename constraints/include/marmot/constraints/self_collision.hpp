@@ -41,6 +41,8 @@ class SelfCollisionDistance final : public ocp::TermFunction {
   void evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override;
   bool jacobians(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out,
                  std::span<MatX<double>> jac) const override;
+  /// The witness points jump between features: finite-difference curvature is noise.
+  bool hasUsefulCurvature() const override { return false; }
 
   const CollisionModel& collisionModel() const { return *model_; }
   StateLayout layout() const { return layout_; }

@@ -28,6 +28,7 @@ class ArkodeIntegrator final : public Integrator {
   /// Throws std::invalid_argument for non-positive tolerances or max_steps.
   explicit ArkodeIntegrator(ArkodeOptions options = {});
   std::string name() const override { return "ArkodeIntegrator(DOPRI5)"; }
+  bool isAdaptive() const override { return true; }
   const ArkodeOptions& options() const { return options_; }
 
  private:

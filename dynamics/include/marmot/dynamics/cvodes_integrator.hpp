@@ -33,6 +33,7 @@ class CvodesIntegrator final : public Integrator {
   /// Throws std::invalid_argument for non-positive tolerances or max_steps.
   explicit CvodesIntegrator(CvodesOptions options = {});
   std::string name() const override;
+  bool isAdaptive() const override { return true; }
   const CvodesOptions& options() const { return options_; }
 
  private:

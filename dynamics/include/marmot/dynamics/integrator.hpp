@@ -32,6 +32,9 @@ class Integrator {
  public:
   virtual ~Integrator() = default;
   virtual std::string name() const = 0;
+  /// True for error-controlled integrators (CVODES, ARKODE): their step is smooth in its inputs
+  /// only to within the tolerances, so finite differences of their Jacobians are noise.
+  virtual bool isAdaptive() const { return false; }
 
   /// x_next = Φ(x, u, p, dt) (resized to nx); if jac is not null, also the step Jacobians.
   /// Throws std::invalid_argument naming the argument for wrong sizes or non-finite x, u, p, dt,

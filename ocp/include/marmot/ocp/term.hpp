@@ -42,6 +42,9 @@ class TermFunction {
   /// and zeroed. Return false (the default) to have them computed with Jets.
   virtual bool jacobians(const TermArgs<double>& in, Eigen::Ref<VecX<double>> out,
                          std::span<MatX<double>> jac) const;
+  /// False when second derivatives carry no useful information (a distance between convex shapes,
+  /// whose nearest points jump): solvers that build a Hessian leave this term's curvature out.
+  virtual bool hasUsefulCurvature() const { return true; }
 };
 
 namespace detail {

@@ -41,7 +41,7 @@ struct TrajectoryColumn {
   std::string name;
   std::string variable;   ///< empty for time
   std::string component;  ///< empty for time
-  std::string kind;       ///< "time", "state", "input", "single", "parameter"
+  std::string kind;       ///< "time", "state", "input", "single", "parameter", "derived"
   std::string unit;       ///< from TrajectoryMetadata::units, empty when unknown
 };
 

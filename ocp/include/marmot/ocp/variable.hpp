@@ -15,6 +15,10 @@ enum class VariableKind {
   Input,      ///< one value per node 0..N-1
   Single,     ///< one value for the whole horizon (e.g. the final time, a design parameter)
   Parameter,  ///< per-node values fixed during a solve, changeable between solves
+  /// Not a decision variable: a quantity computed from a solution on nodes 0..N (joint torques,
+  /// contact wrenches recomputed by inverse dynamics) so that trajectory files carry it. Only
+  /// Solutions hold derived variables; a Problem refuses them.
+  Derived,
 };
 const char* toString(VariableKind k);
 

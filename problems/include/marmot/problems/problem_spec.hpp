@@ -20,14 +20,17 @@
 #include "marmot/dynamics/integrator.hpp"
 #include "marmot/ocp/problem.hpp"
 #include "marmot/ocp/solution.hpp"
+#include "marmot/ocp/trajectory_io.hpp"
 
 namespace marmot::problems {
 
 struct ProblemSettings {
   /// Number of intervals N (N + 1 nodes); 0 means the problem's default.
   int nodes = 0;
-  /// "rk4", "euler", "semi-implicit-euler", "cvodes" (BDF), "cvodes-adams", "arkode" (DOPRI5).
-  std::string integrator = "rk4";
+  /// "rk4", "euler", "semi-implicit-euler", "cvodes" (BDF), "cvodes-adams", "arkode" (DOPRI5);
+  /// empty: the problem's default (ProblemSpec::default_integrator). Quasi-static problems have no
+  /// dynamics to integrate and take only "none".
+  std::string integrator;
 };
 
 /// Named scalar read-outs of a solution, in a fixed order (e.g. final_time, final_height).
@@ -54,12 +57,17 @@ struct BuiltProblem {
   bool feasible = true;       ///< false: built to be infeasible; a converged solve is a bug
   /// Units of each variable (by name) and of each output, for trajectory files ("m", "rad", "N").
   std::vector<std::pair<std::string, std::string>> units;
-  std::string integrator;     ///< the integrator name it was built with
+  std::string integrator;     ///< the integrator name it was built with ("none": quasi-static)
+  /// What a trajectory file of a solution holds: the solution plus derived quantities (the MARM
+  /// scenarios add v, a, tau and every contact wrench by inverse dynamics). Null: the solution.
+  std::function<ocp::Solution(const ocp::Solution&)> trajectory;
 
   /// The value of a reference quantity: the cost, or the output of that name (std::out_of_range if
   /// there is none).
   double quantity(const std::string& name, const ocp::Solution& s) const;
 };
+
+struct ReportRow;  // trajectory_report.hpp
 
 struct ProblemSpec {
   std::string name;
@@ -68,8 +76,14 @@ struct ProblemSpec {
   /// Throws std::invalid_argument naming the setting at fault (nodes < 1, unknown integrator, an
   /// integrator the problem's state cannot use).
   std::function<BuiltProblem(const ProblemSettings&)> builder;
+  /// Used when ProblemSettings::integrator is empty; "none" for a problem without continuous
+  /// dynamics (quasi-static), which refuses every integrator name.
+  std::string default_integrator = "rk4";
+  /// The problem's own figures of a solved trajectory (marmot report); null: none beyond ranges.
+  std::function<std::vector<ReportRow>(const ocp::TrajectoryFile&)> report;
 
-  /// builder(settings), with nodes = default_nodes when settings.nodes == 0.
+  /// builder(settings), with nodes = default_nodes when settings.nodes == 0 and the default
+  /// integrator when settings.integrator is empty.
   BuiltProblem build(const ProblemSettings& settings = {}) const;
 };
 

@@ -12,7 +12,9 @@ namespace marmot::solvers {
 std::unique_ptr<Solver> makeCeresSolver();
 /// NLopt; algorithm "slsqp" (default), "auglag-lbfgs", "auglag-slsqp", "mma", "ccsaq", "cobyla".
 std::unique_ptr<Solver> makeNloptSolver(const std::string& algorithm);
-/// Ipopt with MUMPS, sparse Jacobians, limited-memory Hessian.
+/// Ipopt with MUMPS, sparse Jacobians and the Lagrangian Hessian from finite differences of the
+/// terms' gradients ("ipopt"); hessian "limited-memory" is L-BFGS ("ipopt-lbfgs").
 std::unique_ptr<Solver> makeIpoptSolver();
+std::unique_ptr<Solver> makeIpoptSolver(const std::string& hessian);
 
 }  // namespace marmot::solvers

@@ -14,10 +14,14 @@
 // above the ground everywhere. Costs: joint motion between nodes, and a small wrench
 // regularisation (w scaled by the robot's weight).
 
+#include <limits>
 #include <memory>
 #include <string>
 
+#include "marmot/constraints/collision_model.hpp"
 #include "marmot/ocp/problem.hpp"
+#include "marmot/ocp/solution.hpp"
+#include "marmot/problems/trajectory_report.hpp"
 #include "marmot/problems/marm/marm_parameters.hpp"
 
 namespace marmot::marm {
@@ -32,6 +36,28 @@ struct SingleStanceSettings {
   double motion_weight = 1.0;     ///< on (q_{k+1} ⊖ q_k), per rad or m
   double wrench_weight = 1e-2;    ///< on w / (m g)
   bool self_collision = true;
+  /// Multiplies the URDF efforts in the torque constraint: for motor-sizing studies (which limits
+  /// would this geometry need?), never to make a result pass; reports compare with the URDF.
+  double effort_scale = 1.0;
+  /// Starts of the minimal-effort start posture search (the first is the inverse-kinematics
+  /// posture, the others add random tile-limb postures drawn with `posture_seed`).
+  int posture_starts = 6;
+  unsigned posture_seed = 1;
+  double duration = 8.0;  ///< s, node times for the trajectory (the team's step: 8 s), cosine time law
+  /// Share of the effort and SIROM limits kept free for the inertial terms of the executed motion:
+  /// the quasi-static plan holds (1 - reserve) x limits, the dumped inverse dynamics the limits.
+  double dynamic_reserve = 0.03;
+};
+
+/// The start posture of least effort: limb 1 on S0, limb 2 on S1, base balanced by the stance
+/// wrench, SIROM and tilt limits, self-collision margin, joint limits; minimises t such that every
+/// actuated |tau_j| <= t effort_j. t <= 1: the URDF efforts can hold this stance.
+struct StartPosture {
+  VecX<double> q;   ///< configuration (ambient)
+  VecX<double> w;   ///< stance wrench at arm_1_TCP (LOCAL)
+  double effort_ratio = std::numeric_limits<double>::infinity();  ///< t, best over the starts
+  std::string worst_joint;  ///< the joint with the largest |tau_j| / effort_j there
+  int starts = 0, converged = 0;
 };
 
 /// Everything a caller needs after solving: the problem, the model, and names.
@@ -41,7 +67,26 @@ struct SingleStanceProblem {
   std::string urdf;  ///< the generated URDF (tile on limb 3)
   ocp::VariableRef q, w;
   Vec3<double> s0, s1, s2;  ///< socket positions (world)
+  StartPosture start;       ///< the posture the guess pivots (its effort ratio says if limits can hold)
 };
+
+/// The robot (tile on limb 3), its collision model and the sockets, without any solve: what a
+/// report of a solved trajectory needs.
+struct SingleStanceSetup {
+  std::string urdf;
+  std::shared_ptr<const Model> model;
+  std::shared_ptr<const constraints::CollisionModel> collision;
+  Vec3<double> s0, s1, s2;
+};
+SingleStanceSetup singleStanceSetup(const MarmParameters& parameters, const SingleStanceSettings& settings);
+
+/// The paper's figures of a single-stance trajectory (one with the Derived v, a, tau and
+/// f_arm_1_TCP of problems::withContactDynamics): per joint max |tau| against its effort, the
+/// base balance residual, SIROM axial/radial force, axial torque and bending moment maxima
+/// against their limits, the smallest self-collision distance, the largest base tilt, the swing
+/// TCP errors at the start and goal sockets, the swing clearance, each joint's range of motion.
+std::vector<problems::ReportRow> singleStanceReport(const SingleStanceSetup& setup, const SingleStanceSettings& settings,
+                                                    const ocp::Solution& trajectory);
 
 /// Builds the scenario for the robot of `parameters` (its tile is put on limb 3). The initial guess
 /// pivots the start posture about S0 by the yaw that carries S1 to S2, compensated by the stance

@@ -1,0 +1,150 @@
+// bench_marm: the MARM scenarios with every backend in one process; prints a markdown table of
+// status, cost, violation, iterations and time, and (with --terms) each term's worst violation.
+//   bench_marm [--nodes N] [--solvers ceres,ipopt] [--no-collision] [--verbose] [--terms]
+#include <cstring>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "marmot/ocp/transcription.hpp"
+#include "marmot/problems/marm/single_stance.hpp"
+#include "marmot/solvers/solver.hpp"
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(item);
+  return out;
+}
+
+void printTerms(const marmot::ocp::Solution& s) {
+  for (const auto& t : s.terms) {
+    double worst = t.maxViolation();
+    int at = -1;
+    for (std::size_t k = 0; k < t.nodes.size(); ++k)
+      if (t.violation[k] == worst) at = t.nodes[k];
+    std::cout << "    " << std::left << std::setw(24) << t.name << " cost " << std::setw(12) << t.totalCost()
+              << " violation " << std::setw(12) << worst << " (node " << at << ")\n";
+    if (t.name == "joint_torque" && at >= 0)
+      for (std::size_t k = 0; k < t.nodes.size(); ++k)
+        if (t.nodes[k] == at) std::cout << "      tau = " << t.values[k].transpose() << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  marmot::marm::SingleStanceSettings settings;
+  std::vector<std::string> solvers = {"ceres", "ipopt"};
+  bool verbose = false, terms = false;
+  double max_time = 600;
+  std::vector<double> continuation;
+  std::vector<std::string> codesign;
+  bool two_phase = false;
+  auto parameters = marmot::marm::MarmParameters::preset(marmot::marm::MarmPreset::Final);
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+    if (a == "--nodes") settings.nodes = std::stoi(value());
+    else if (a == "--solvers") solvers = split(value());
+    else if (a == "--no-collision") settings.self_collision = false;
+    else if (a == "--verbose") verbose = true;
+    else if (a == "--terms") terms = true;
+    else if (a == "--max-time") max_time = std::stod(value());
+    else if (a == "--effort-scale") settings.effort_scale = std::stod(value());
+    else if (a == "--two-phase") two_phase = true;
+    else if (a == "--codesign") codesign = split(value());
+    else if (a == "--posture-starts") settings.posture_starts = std::stoi(value());
+    else if (a == "--thigh") parameters.thigh_length = std::stod(value());
+    else if (a == "--shin") parameters.shin_length = std::stod(value());
+    else if (a == "--continuation") for (const std::string& v : split(value())) continuation.push_back(std::stod(v));
+    else {
+      std::cerr << "usage: bench_marm [--nodes N] [--solvers a,b] [--no-collision] [--verbose] [--terms] [--max-time S]\n";
+      return 2;
+    }
+  }
+  if (!codesign.empty()) {
+    // Co-design: the start posture's least effort ratio over a grid of link lengths (same lengths
+    // for thigh and shin lists; every pair).
+    std::cout << "| thigh (m) | shin (m) | least effort ratio at the start posture | worst joint | starts converged |\n"
+                 "|---|---|---|---|---|\n";
+    for (const std::string& t : codesign)
+      for (const std::string& sh : codesign) {
+        auto pr = parameters;
+        pr.thigh_length = std::stod(t);
+        pr.shin_length = std::stod(sh);
+        std::optional<marmot::marm::SingleStanceProblem> b;
+        try {
+          b = marmot::marm::buildSingleStance(pr, settings);
+        } catch (const std::exception& e) {
+          std::cout << "| " << t << " | " << sh << " | none found | " << e.what() << " | |" << std::endl;
+          continue;
+        }
+        std::cout << "| " << t << " | " << sh << " | " << b->start.effort_ratio << " | " << b->start.worst_joint << " | "
+                  << b->start.converged << "/" << b->start.starts << " |" << std::endl;
+      }
+    return 0;
+  }
+  const auto built = marmot::marm::buildSingleStance(parameters, settings);
+  std::cout << "start posture: effort ratio " << built.start.effort_ratio << " (worst joint " << built.start.worst_joint
+            << ", " << built.start.converged << " of " << built.start.starts << " starts converged)\n";
+  if (two_phase) {
+    auto s = settings;
+    s.self_collision = false;
+    const auto b0 = marmot::marm::buildSingleStance(parameters, s);
+    marmot::solvers::Options options;
+    options.max_time_s = max_time;
+    options.verbosity = verbose;
+    const auto r0 = marmot::solvers::makeSolver(solvers[0])->solve(*b0.problem, options);
+    std::cout << "phase 1 (no collision): " << marmot::solvers::toString(r0.status) << " " << r0.iterations << " its "
+              << r0.time_s << " s\n";
+    const marmot::ocp::Transcription nlp(*built.problem);
+    const auto& x = nlp.solution(nlp.pointFrom(r0.solution));
+    const auto& c = x.term("self_collision");
+    for (std::size_t k = 0; k < c.nodes.size(); ++k) std::cout << "  node " << c.nodes[k] << " min distance " << c.values[k].minCoeff() << "\n";
+    const auto r = marmot::solvers::makeSolver(solvers[0])->solve(*built.problem, options, &r0.solution);
+    std::cout << "phase 2: " << marmot::solvers::toString(r.status) << " " << r.iterations << " its " << r.time_s
+              << " s violation " << r.max_violation << "\n" << r.message << "\n";
+    printTerms(r.solution);
+    return 0;
+  }
+  if (!continuation.empty()) {
+    std::optional<marmot::ocp::Solution> warm;
+    for (double scale : continuation) {
+      auto s = settings;
+      s.effort_scale = scale;
+      const auto b = marmot::marm::buildSingleStance(parameters, s);
+      marmot::solvers::Options options;
+      options.max_time_s = max_time;
+      const auto r = marmot::solvers::makeSolver(solvers[0])->solve(*b.problem, options, warm ? &*warm : nullptr);
+      std::cout << "effort scale " << scale << ": " << marmot::solvers::toString(r.status) << " cost " << r.cost
+                << " violation " << r.max_violation << " iterations " << r.iterations << " time " << r.time_s << "\n";
+      if (terms) printTerms(r.solution);
+      warm = r.solution;
+    }
+    return 0;
+  }
+  if (terms) {
+    const marmot::ocp::Transcription nlp(*built.problem);
+    std::cout << "initial guess:\n";
+    printTerms(nlp.solution(nlp.initialPoint()));
+  }
+  std::cout << "| scenario | N | solver | status | cost | max violation | iterations | time (s) |\n"
+               "|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& name : solvers) {
+    marmot::solvers::Options options;
+    options.verbosity = verbose ? 1 : 0;
+    options.max_time_s = max_time;
+    const auto r = marmot::solvers::makeSolver(name)->solve(*built.problem, options);
+    std::cout << "| marm-single-stance-1g | " << settings.nodes << " | " << r.solver << " | "
+              << marmot::solvers::toString(r.status) << " | " << r.cost << " | " << r.max_violation << " | "
+              << r.iterations << " | " << r.time_s << " |\n";
+    if (terms) printTerms(r.solution);
+    if (verbose) std::cout << r.message << "\n";
+  }
+}

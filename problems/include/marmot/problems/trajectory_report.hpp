@@ -1,0 +1,38 @@
+#pragma once
+// `marmot report`: the figures of a solved trajectory against their limits, for a person (table)
+// or a program (JSON). Each named problem may give its own (ProblemSpec::report); every problem
+// gets the range of each variable component.
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "marmot/ocp/trajectory_io.hpp"
+
+namespace marmot::problems {
+
+struct ReportRow {
+  std::string group;  ///< "joint torque", "SIROM arm_1_TCP", "self-collision", "range of motion"...
+  std::string name;   ///< joint, quantity or pair
+  double value = 0.0;
+  /// The limit the value is held to: value <= limit (kind Max) or value >= limit (kind Min); NaN
+  /// when there is none (a read-out).
+  double limit = std::numeric_limits<double>::quiet_NaN();
+  enum class Kind { Max, Min, Info } kind = Kind::Info;
+  std::string unit;
+  std::string detail;  ///< where (node, time) or a range, in words
+  bool within() const;  ///< true for Info rows and NaN limits
+};
+
+struct TrajectoryReport {
+  std::string problem, status;
+  std::vector<ReportRow> rows;
+  /// Every limited row within its limit.
+  bool withinLimits() const;
+};
+
+/// The report of `file` (read with ocp::readTrajectory): the problem's own rows when the sidecar
+/// names a problem of the registry that has a report, then the range of every variable component.
+TrajectoryReport reportTrajectory(const ocp::TrajectoryFile& file);
+
+}  // namespace marmot::problems
