@@ -29,3 +29,10 @@ target_link_libraries(bench_ocp PRIVATE marmot::problems marmot::solvers)
 add_executable(bench_marm bench_marm.cpp)
 target_compile_options(bench_marm PRIVATE -Wall -Wextra)
 target_link_libraries(bench_marm PRIVATE marmot::problems marmot::solvers)
+
+# bench_executor: the executor's loop timing at 1 kHz on the real clock, MuJoCo in process and UDP
+# to a robot endpoint thread on loopback, on the tests' planar arm (tests/executor fixtures;
+# docs/benchmarks.md, "Executor loop timing").
+add_executable(bench_executor bench_executor.cpp)
+target_compile_options(bench_executor PRIVATE -Wall -Wextra)
+target_link_libraries(bench_executor PRIVATE marmot::executor marmot_executor_fixtures)

@@ -1,5 +1,7 @@
 #include "executor/executor_fixtures.hpp"
 
+#include <cmath>
+
 #include "marmot/dynamics/urdf.hpp"
 
 namespace marmot::test {
@@ -25,6 +27,22 @@ executor::JointTrajectory restToRest(const std::vector<std::string>& joints, con
     t.q.push_back(q0 + p * (q1 - q0));
     t.v.push_back(dp * (q1 - q0));
     if (with_acceleration) t.a.push_back(ddp * (q1 - q0));
+  }
+  return t;
+}
+
+executor::JointTrajectory swing(const std::vector<std::string>& joints, const Eigen::VectorXd& home,
+                                const Eigen::VectorXd& amplitude, double duration, double period) {
+  const double w = 2 * M_PI / period;
+  executor::JointTrajectory t;
+  t.joint_names = joints;
+  const int nodes = static_cast<int>(std::round(duration / 0.02)) + 1;
+  for (int k = 0; k < nodes; ++k) {
+    const double time = k * 0.02;
+    t.times.push_back(time);
+    t.q.push_back(home + amplitude * (1 - std::cos(w * time)) / 2);
+    t.v.push_back(amplitude * w * std::sin(w * time) / 2);
+    t.a.push_back(amplitude * w * w * std::cos(w * time) / 2);
   }
   return t;
 }

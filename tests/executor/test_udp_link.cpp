@@ -30,22 +30,8 @@ MujocoSimulationOptions simOptions() {
   return o;
 }
 
-/// q = home + A (1 - cos(2 pi t / T)) / 2 per joint, `cycles` periods of T = 2 s, nodes every 20 ms.
-JointTrajectory swing(double seconds) {
-  const Eigen::Vector3d amplitude(0.6, -0.8, 0.5);
-  const double T = 2.0, w = 2 * M_PI / T;
-  JointTrajectory t;
-  t.joint_names = kJoints;
-  const int nodes = static_cast<int>(std::round(seconds / 0.02)) + 1;
-  for (int k = 0; k < nodes; ++k) {
-    const double time = k * 0.02;
-    t.times.push_back(time);
-    t.q.push_back(kHome + amplitude * (1 - std::cos(w * time)) / 2);
-    t.v.push_back(amplitude * w * std::sin(w * time) / 2);
-    t.a.push_back(amplitude * w * w * std::cos(w * time) / 2);
-  }
-  return t;
-}
+/// The swing of every joint the UDP tests stream: amplitudes 0.6, -0.8, 0.5 rad, period 2 s.
+JointTrajectory swing(double seconds) { return test::swing(kJoints, kHome, Eigen::Vector3d(0.6, -0.8, 0.5), seconds); }
 
 ExecutorOptions executorOptions() {
   ExecutorOptions o;
