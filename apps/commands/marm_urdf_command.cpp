@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/atomic_file.hpp"
 #include "common/usage_error.hpp"
 #include "marmot/problems/marm/marm_urdf.hpp"
 
@@ -23,35 +24,6 @@ struct MarmUrdfOptions {
   std::optional<int> tile_on_arm;
   std::string out;
 };
-
-/// Writes `text` to `path` through a temporary file in the same folder and a rename, so a reader
-/// never sees half a file and a failure leaves any previous file untouched.
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  if (fs::is_directory(target)) throw UsageError("--out " + path + " is a directory");
-  const fs::path temporary =
-      target.parent_path() / (target.filename().string() + ".tmp." + std::to_string(::getpid()));
-  {
-    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error("cannot create " + temporary.string() + " (for --out " + path + ")");
-    file << text;
-    file.flush();
-    if (!file) {
-      file.close();
-      std::error_code ignored;
-      fs::remove(temporary, ignored);
-      throw std::runtime_error("cannot write " + temporary.string() + " (for --out " + path + ")");
-    }
-  }
-  std::error_code error;
-  fs::rename(temporary, target, error);
-  if (error) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw std::runtime_error("cannot rename " + temporary.string() + " to " + path + ": " + error.message());
-  }
-}
 
 void runMarmUrdf(const MarmUrdfOptions& options) {
   marm::MarmParameters parameters;

@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "common/atomic_file.hpp"
 #include "common/json_output.hpp"
 #include "common/usage_error.hpp"
 #include "marmot/ocp/trajectory_io.hpp"
@@ -71,6 +72,7 @@ void runSolve(const SolveRequest& req) {
     if (result.status == solvers::Status::InvalidProblem)
       throw std::runtime_error("no trajectory to write to '" + req.out + "': " + result.message);
     ocp::writeTrajectory(req.out, built.trajectory ? built.trajectory(result.solution) : result.solution, meta);
+    if (!built.urdf.empty()) writeFileAtomically(req.out + ".urdf", built.urdf);
   }
 
   if (req.json) {
@@ -98,6 +100,7 @@ void runSolve(const SolveRequest& req) {
       doc["within_tolerance"] = error ? json(r.accepts(*measured)) : json(nullptr);
     }
     doc["trajectory"] = req.out.empty() ? json(nullptr) : json(req.out);
+    doc["urdf"] = req.out.empty() || built.urdf.empty() ? json(nullptr) : json(req.out + ".urdf");
     printJson(doc);
   } else {
     std::ostream& o = std::cout;
@@ -117,7 +120,7 @@ void runSolve(const SolveRequest& req) {
       row("reference", number(r.value) + " (" + r.quantity + "), " + (r.relative ? "relative " : "") + "error " +
                            number(*error) + (r.accepts(*measured) ? " <= " : " > ") + number(r.tolerance));
     }
-    if (!req.out.empty()) row("trajectory", req.out + " (+ .json)");
+    if (!req.out.empty()) row("trajectory", req.out + " (+ .json" + (built.urdf.empty() ? "" : ", .urdf: the robot") + ")");
     o << std::flush;
   }
   if (!result.usable())
@@ -137,7 +140,8 @@ void addSolveCommand(CLI::App& app) {
                     "quasi-static problems take none)");
   solve->add_option("--nodes", req->nodes, "Number of intervals N (default: the problem's)")
       ->check(CLI::PositiveNumber);
-  solve->add_option("--out", req->out, "Write the trajectory: FILE (CSV) and FILE.json (docs/formats.md)");
+  solve->add_option("--out", req->out,
+                    "Write the trajectory: FILE (CSV) and FILE.json (docs/formats.md); FILE.urdf for a robot problem");
   solve->add_flag("--json", req->json, "Print one JSON object instead of text");
   solve->add_flag("--verbose", req->verbose, "One log line per solver iteration (stderr with --json)");
   solve->add_option("--max-iterations", req->max_iterations, "Iteration limit (default: the solver's)")

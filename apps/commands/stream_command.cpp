@@ -6,13 +6,18 @@
 
 #include <signal.h>
 
+#include <array>
 #include <atomic>
+#include <fstream>
+#include <sstream>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "common/json_output.hpp"
 #include "common/usage_error.hpp"
+#include "marmot/dynamics/configuration.hpp"
+#include "marmot/dynamics/kinematics.hpp"
 #include "marmot/dynamics/urdf.hpp"
 #include "marmot/executor/dry_run_controller.hpp"
 #include "marmot/executor/executor.hpp"
@@ -28,7 +33,8 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void onInterrupt(int) { g_interrupted.store(true); }
 
 struct StreamArgs {
-  std::string trajectory, urdf, backend = "dry-run", log, weld, feedforward = "auto";
+  std::string trajectory, urdf, backend = "dry-run", log, weld, feedforward = "auto", report_link;
+  bool floating_base = false;
   double rate = 1000, slowdown = 1, stiffness = 100, damping = 5;
   double max_tracking_error = 0.1, feedback_timeout = 0.05, final_hold = 0.5;
   int max_missed = 10;
@@ -44,6 +50,53 @@ executor::Feedforward parseFeedforward(const std::string& s) {
   if (s == "gravity-compensation") return Feedforward::GravityCompensation;
   if (s == "none") return Feedforward::None;
   throw UsageError("--feedforward must be auto, trajectory, inverse-dynamics, gravity, gravity-compensation or none, not '" + s + "'");
+}
+
+/// The free-flyer pose columns q.<root>/x, /y, /z, /qx, /qy, /qz, /qw of a marmot trajectory CSV
+/// (ocp/trajectory_io: a floating-base model's q) at its first and last rows.
+struct BasePoses {
+  std::array<double, 7> first{}, last{};
+};
+BasePoses readBasePoses(const std::string& path) {
+  std::ifstream in(path);
+  std::string header, line, first_row, last_row;
+  if (!std::getline(in, header)) throw std::runtime_error("'" + path + "': no header line");
+  while (std::getline(in, line))
+    if (!line.empty()) (first_row.empty() ? first_row : last_row) = line;
+  if (last_row.empty()) last_row = first_row;
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+    return out;
+  };
+  const std::vector<std::string> names = split(header);
+  const char* suffix[] = {"/x", "/y", "/z", "/qx", "/qy", "/qz", "/qw"};
+  std::array<int, 7> column{};
+  std::string root;
+  for (int c = 0; c < 7; ++c) {
+    column[c] = -1;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const std::string& n = names[i];
+      const std::string sfx = suffix[c];
+      if (n.rfind("q.", 0) != 0 || n.size() <= sfx.size() + 2 || n.compare(n.size() - sfx.size(), sfx.size(), sfx) != 0)
+        continue;
+      const std::string prefix = n.substr(2, n.size() - 2 - sfx.size());
+      if (root.empty() || prefix == root) root = prefix, column[c] = static_cast<int>(i);
+    }
+    if (column[c] < 0)
+      throw UsageError("--floating-base: '" + path + "' has no q.<root>" + suffix[c] +
+                       " column (a marmot trajectory of a floating-base model holds q.<root>/x ... /qw)");
+  }
+  BasePoses out;
+  const std::vector<std::string> f = split(first_row), l = split(last_row);
+  for (int c = 0; c < 7; ++c) {
+    if (column[c] >= static_cast<int>(f.size()) || column[c] >= static_cast<int>(l.size()))
+      throw std::runtime_error("'" + path + "': a row is shorter than its header");
+    out.first[c] = std::stod(f[column[c]]);
+    out.last[c] = std::stod(l[column[c]]);
+  }
+  return out;
 }
 
 json resultJson(const executor::ExecutorResult& r, const std::string& backend) {
@@ -103,6 +156,10 @@ void runStream(const StreamArgs& a) {
   } else if (a.backend == "mujoco") {
     executor::MujocoSimulationOptions o;
     o.weld_link = a.weld;
+    if (a.floating_base) {
+      o.floating_base = true;
+      o.base_pose = readBasePoses(a.trajectory).first;
+    }
     for (int j = 0; j < trajectory.joints(); ++j) o.initial_positions.emplace_back(joints[j], trajectory.q.front()[j]);
     sim = std::make_unique<executor::MujocoSimulation>(a.urdf, joints, o);
     Eigen::VectorXd limits(trajectory.joints());
@@ -110,6 +167,8 @@ void runStream(const StreamArgs& a) {
     sim->setEffortLimits(limits);
     controller = std::make_unique<executor::MujocoController>(*sim);
   } else if (a.backend.rfind("udp://", 0) == 0) {
+    if (a.floating_base || !a.report_link.empty())
+      throw UsageError("--floating-base and --report-link apply to the mujoco backend");
     if (!a.weld.empty()) throw UsageError("--weld applies to the mujoco backend (give it to 'marmot robot-sim')");
     executor::UdpControllerOptions o;
     try {
@@ -163,7 +222,30 @@ void runStream(const StreamArgs& a) {
   }
   sigaction(SIGINT, &previous, nullptr);
   if (!a.quiet) std::fprintf(stderr, "\n%s\n", result.summary().c_str());
-  printJson(resultJson(result, a.backend));
+  json out = resultJson(result, a.backend);
+  if (!a.report_link.empty()) {
+    if (!sim) throw UsageError("--report-link needs the mujoco backend");
+    // Where the link ends in the simulation against where the plan puts it at the last node.
+    UrdfOptions uo;
+    uo.floating_base = a.floating_base;
+    uo.on_warning = [](const std::string&) {};
+    const Model planned = buildModelFromUrdfFile(a.urdf, uo);
+    VecX<double> q = neutralConfiguration(planned);
+    if (a.floating_base) {
+      const auto last = readBasePoses(a.trajectory).last;
+      for (int c = 0; c < 7; ++c) q[planned.joints[1].idx_q + c] = last[c];
+    }
+    for (int j = 0; j < trajectory.joints(); ++j) q[planned.joints[planned.jointIndex(joints[j])].idx_q] = trajectory.q.back()[j];
+    Data<double> data(planned);
+    forwardKinematics<double>(planned, data, q);
+    const Vec3<double> target = framePlacement<double>(planned, data, planned.frameIndex(a.report_link)).p;
+    const Eigen::Vector3d reached = sim->bodyPosition(a.report_link);
+    const double error = (reached - target).norm();
+    if (!a.quiet) std::fprintf(stderr, "%s: final position error %.3f mm against the plan\n", a.report_link.c_str(), error * 1e3);
+    out["report_link"] = {{"link", a.report_link}, {"planned", vectorToJson("planned", target)},
+                          {"reached", vectorToJson("reached", reached)}, {"final_error", error}};
+  }
+  printJson(out);
   if (!result.completed()) throw std::runtime_error("stream aborted: " + result.abort.text);
 }
 
@@ -189,6 +271,10 @@ void addStreamCommand(CLI::App& app) {
   c->add_option("--feedback-timeout", args->feedback_timeout, "Abort when no state arrives for this long, s")->capture_default_str();
   c->add_option("--max-missed", args->max_missed, "Abort after this many consecutive missed deadlines")->capture_default_str();
   c->add_option("--final-hold", args->final_hold, "Hold the last pose this long, s")->capture_default_str();
+  c->add_flag("--floating-base", args->floating_base,
+              "mujoco backend: the URDF's root moves freely, starting at the trajectory's first q.<root>/x..qw");
+  c->add_option("--report-link", args->report_link,
+                "mujoco backend: after the stream, this link's position error against the plan's last node");
   c->add_flag("--allow-remote", args->allow_remote, "Allow a udp:// address outside 127.0.0.0/8");
   c->add_flag("--fast", args->fast, "mujoco/dry-run: run as fast as possible instead of in real time");
   c->add_flag("--quiet", args->quiet, "No progress line or summary on stderr");

@@ -101,11 +101,12 @@ MujocoSimulation::MujocoSimulation(const std::string& urdf_path, std::vector<std
     throw std::invalid_argument("simulation time step must be in (0, 0.01] s");
   s.m = loadFromString(mujocoReadyUrdf(readText(urdf_path), urdf_path), "'" + urdf_path + "'");
 
-  if (!options.weld_link.empty()) {
-    if (mj_name2id(s.m, mjOBJ_BODY, options.weld_link.c_str()) < 0)
+  if (options.floating_base || !options.weld_link.empty()) {
+    if (!options.weld_link.empty() && mj_name2id(s.m, mjOBJ_BODY, options.weld_link.c_str()) < 0)
       throw std::runtime_error("cannot weld link '" + options.weld_link + "': MuJoCo has no body of that name in '" +
                                urdf_path + "'");
-    // URDF has no equality constraints: save the loaded model as MJCF, add a weld, reload.
+    // URDF has no equality constraints and no free root: save the loaded model as MJCF, add a
+    // free joint to the root body and/or a weld, reload.
     char tmp[] = "/tmp/marmot_weld_XXXXXX";
     const int fd = mkstemp(tmp);
     if (fd < 0) throw std::runtime_error("cannot create a temporary file for the weld");
@@ -115,12 +116,23 @@ MujocoSimulation::MujocoSimulation(const std::string& urdf_path, std::vector<std
     std::string mjcf = ok ? readText(tmp) : std::string();
     std::remove(tmp);
     if (!ok) throw std::runtime_error(std::string("MuJoCo cannot save the model for the weld: ") + error);
+    if (options.floating_base) {
+      // The first <body> of <worldbody> is the root link: a free joint as its first child.
+      const std::size_t world = mjcf.find("<worldbody");
+      const std::size_t body = world == std::string::npos ? world : mjcf.find("<body", world);
+      const std::size_t open_end = body == std::string::npos ? body : mjcf.find('>', body);
+      if (open_end == std::string::npos || mjcf[open_end - 1] == '/')
+        throw std::runtime_error("MuJoCo saved an MJCF without a root body to make floating ('" + urdf_path + "')");
+      mjcf.insert(open_end + 1, "\n<freejoint name=\"marmot_floating_base\"/>\n");
+    }
     const std::size_t end = mjcf.rfind("</mujoco>");
     if (end == std::string::npos) throw std::runtime_error("MuJoCo saved an unexpected MJCF (no </mujoco>)");
-    char weld[256];
-    std::snprintf(weld, sizeof weld, "<equality><weld name=\"marmot_weld\" body1=\"%s\" solref=\"%g 1\"/></equality>\n",
-                  options.weld_link.c_str(), options.weld_time_constant);
-    mjcf.insert(end, weld);
+    if (!options.weld_link.empty()) {
+      char weld[256];
+      std::snprintf(weld, sizeof weld, "<equality><weld name=\"marmot_weld\" body1=\"%s\" solref=\"%g 1\"/></equality>\n",
+                    options.weld_link.c_str(), options.weld_time_constant);
+      mjcf.insert(end, weld);
+    }
     mj_deleteModel(s.m);
     s.m = nullptr;
     s.m = loadFromString(mjcf, "the welded model of '" + urdf_path + "'");
@@ -149,6 +161,17 @@ MujocoSimulation::MujocoSimulation(const std::string& urdf_path, std::vector<std
     q0[it - names_.begin()] = value;
   }
   setState(q0, Eigen::VectorXd::Zero(joints()));
+  if (options.floating_base) {
+    const int free = mj_name2id(s.m, mjOBJ_JOINT, "marmot_floating_base");
+    if (free < 0) throw std::runtime_error("MuJoCo lost the floating base joint of '" + urdf_path + "'");
+    const auto& p = options.base_pose;
+    const double n = std::sqrt(p[3] * p[3] + p[4] * p[4] + p[5] * p[5] + p[6] * p[6]);
+    if (!(n > 0.5 && n < 2.0)) throw std::invalid_argument("floating base pose: the quaternion is not a rotation");
+    mjtNum* qpos = s.d->qpos + s.m->jnt_qposadr[free];
+    qpos[0] = p[0], qpos[1] = p[1], qpos[2] = p[2];
+    qpos[3] = p[6] / n, qpos[4] = p[3] / n, qpos[5] = p[4] / n, qpos[6] = p[5] / n;  // MuJoCo: (w, x, y, z)
+    mj_forward(s.m, s.d);
+  }
 
   if (!options.weld_link.empty()) {
     // Latch the link where it is now. A weld's eq_data in MuJoCo 2.2.2: [0..2] the point of body2

@@ -38,10 +38,7 @@ ocp::Solution withContactDynamics(const ocp::Solution& solution, const Model& mo
   const auto& t = solution.times;
   std::vector<VecX<double>> v(nodes, VecX<double>::Zero(model.nv)), a = v, tau = v;
   for (int k = 1; k < N; ++k) v[k] = difference(model, q[k - 1], q[k + 1]) / (t[k + 1] - t[k - 1]);
-  for (int k = 0; k <= N; ++k) {
-    const int lo = std::max(0, k - 1), hi = std::min(N, k + 1);
-    a[k] = (v[hi] - v[lo]) / (t[hi] - t[lo]);
-  }
+  for (int k = 1; k < N; ++k) a[k] = (v[k + 1] - v[k - 1]) / (t[k + 1] - t[k - 1]);
   std::vector<std::vector<VecX<double>>> f(contacts.size(), std::vector<VecX<double>>(nodes));
   Data<double> data(model);
   for (int k = 0; k <= N; ++k) {

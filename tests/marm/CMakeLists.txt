@@ -20,4 +20,4 @@ if(TARGET marmot)
   add_dependencies(test_marm_cli marmot)
 endif()
 
-marmot_add_test(test_marm_single_stance SOURCES test_single_stance.cpp LIBS marmot::problems)
+marmot_add_test(test_marm_single_stance SOURCES test_single_stance.cpp LIBS marmot::problems marmot::executor)

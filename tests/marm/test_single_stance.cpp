@@ -2,18 +2,26 @@
 // marm-single-stance-1g): the problem as built (sockets, the least-effort start posture, the
 // pivot guess, every term's Jacobian against finite differences), then a solve with the default
 // backend: converged within every limit, and the dumped trajectory's inverse dynamics consistent
-// with dynamics/ (tau recomputed from q, v, a, f; free-flyer rows below 1e-6).
+// with dynamics/ (tau recomputed from q, v, a, f; free-flyer rows below 1e-6), and the trajectory
+// streamed into the MuJoCo robot by the executor.
 //
 // Building runs the start-posture search (a few small Ipopt solves); each TEST builds once.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 
 #include "marmot/dynamics/kinematics.hpp"
 #include "marmot/dynamics/rnea.hpp"
+#include "marmot/dynamics/urdf.hpp"
+#include "marmot/executor/executor.hpp"
+#include "marmot/executor/loop_clock.hpp"
+#include "marmot/executor/mujoco_controller.hpp"
+#include "marmot/executor/mujoco_simulation.hpp"
+#include "marmot/executor/trajectory_csv.hpp"
 #include "marmot/ocp/derivative_check.hpp"
 #include "marmot/ocp/trajectory_io.hpp"
 #include "marmot/ocp/transcription.hpp"
@@ -112,8 +120,6 @@ TEST(SingleStance, SolvesWithinEveryLimitAndDumpsConsistentInverseDynamics) {
   meta.status = solvers::toString(r.status);
   ocp::writeTrajectory(path, traj, meta);
   const problems::TrajectoryReport report = problems::reportTrajectory(ocp::readTrajectory(path));
-  std::filesystem::remove(path);
-  std::filesystem::remove(path + ".json");
   int torque_rows = 0, sirom_rows = 0;
   for (const problems::ReportRow& row : report.rows) {
     EXPECT_TRUE(row.within()) << row.group << " / " << row.name << ": " << row.value << " vs " << row.limit << " ("
@@ -128,6 +134,47 @@ TEST(SingleStance, SolvesWithinEveryLimitAndDumpsConsistentInverseDynamics) {
   EXPECT_EQ(torque_rows, 18);
   EXPECT_EQ(sirom_rows, 5);
   EXPECT_TRUE(report.withinLimits());
+
+  // Streamed into the MuJoCo MARM (floating base, stance foot welded where it starts) with the
+  // dumped feed-forward torques: the swing TCP ends within 2.5 mm of the plan. Gains: the robot
+  // balanced on one foot has a gravity stiffness of about m g h = 106 kg x 9.81 x 0.8 m = 830 N m
+  // per rad at the stance joints, so the joint stiffness must exceed it (100 N m/rad falls over);
+  // with 3000 N m/rad the damping is set near half of critical, 600 N m s/rad.
+  const std::string urdf_path = path + ".urdf";
+  {
+    std::ofstream u(urdf_path);
+    u << built.urdf;
+  }
+  UrdfOptions fixed;
+  fixed.on_warning = [](const std::string&) {};
+  const Model arm_model = buildModelFromUrdfFile(urdf_path, fixed);
+  const executor::LoadedTrajectory loaded = executor::loadTrajectoryCsv(path, arm_model);
+  executor::MujocoSimulationOptions so;
+  so.weld_link = marmTcpFrame(1);
+  so.floating_base = true;
+  for (int c = 0; c < 7; ++c) so.base_pose[c] = q.front()[c];
+  for (int j = 0; j < loaded.trajectory.joints(); ++j)
+    so.initial_positions.emplace_back(loaded.trajectory.joint_names[j], loaded.trajectory.q.front()[j]);
+  executor::MujocoSimulation sim(urdf_path, loaded.trajectory.joint_names, so);
+  executor::MujocoController robot(sim);
+  executor::SimulatedClock clock;
+  executor::ExecutorOptions eo;
+  eo.stiffness = 3000;
+  eo.damping = 600;  // about half of critical for ~50 kg m^2 about the stance foot
+  executor::Executor ex(arm_model, robot, eo, &clock);
+  const executor::ExecutorResult streamed = ex.run(loaded.trajectory);
+  std::filesystem::remove(path);
+  std::filesystem::remove(path + ".json");
+  std::filesystem::remove(urdf_path);
+  ASSERT_TRUE(streamed.completed()) << streamed.abort.text;
+  Data<double> fk(m);
+  forwardKinematics<double>(m, fk, q.back());
+  const Vec3<double> planned = framePlacement<double>(m, fk, m.frameIndex(marmTcpFrame(2))).p;
+  const double tcp_error = (sim.bodyPosition(marmTcpFrame(2)) - planned).norm();
+  std::cout << "[ stream   ] max joint tracking error " << streamed.max_tracking_error << " rad, swing TCP error at the goal "
+            << tcp_error * 1e3 << " mm\n";
+  EXPECT_LT(tcp_error, 2.5e-3);
+  EXPECT_LT(streamed.max_tracking_error, 0.01);
 }
 
 }  // namespace

@@ -34,6 +34,7 @@ BuiltProblem buildMarmSingleStance1g(const ProblemSettings& settings) {
   const marm::SingleStanceProblem ss = marm::buildSingleStance(marm::singleStanceParameters(), s);
   BuiltProblem b;
   b.problem = ss.problem;
+  b.urdf = ss.urdf;
   const auto model = ss.model;
   const Vec3<double> s2 = ss.s2;
   const double start_ratio = ss.start.effort_ratio;

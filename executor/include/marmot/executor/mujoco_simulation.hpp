@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,11 @@ struct MujocoSimulationOptions {
   bool gravity = true;
   /// Initial positions by joint name (others: 0).
   std::vector<std::pair<std::string, double>> initial_positions;
+  /// Give the URDF's root link a free joint (a floating base, e.g. a legged robot standing on a
+  /// welded foot) starting at `base_pose` = (x, y, z, qx, qy, qz, qw) in the world. Empty: the root
+  /// is fixed where the URDF puts it (MuJoCo's URDF import).
+  bool floating_base = false;
+  std::array<double, 7> base_pose = {0, 0, 0, 0, 0, 0, 1};
 };
 
 class MujocoSimulation {

@@ -4,7 +4,8 @@
 //
 //   v_k  central differences of q over the node times (q_{k+1} ⊖ q_{k-1}) / (t_{k+1} - t_{k-1}),
 //        zero at the first and last node (the motion starts and ends at rest);
-//   a_k  the same differences of v (one-sided at the ends);
+//   a_k  the same differences of v; zero at the ends too: the first and last samples are the rest
+//        states the robot starts from and holds (their torques are the static ones);
 //   f_c  the wrench at each contact frame c (LOCAL, N and N m) that balances the floating base
 //        for (q, v, a), closest to the problem's own wrench variable when it has one
 //        (balanceContactWrenches): for a quasi-static solution the dynamic terms are the only

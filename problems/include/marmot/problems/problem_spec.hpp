@@ -58,6 +58,9 @@ struct BuiltProblem {
   /// Units of each variable (by name) and of each output, for trajectory files ("m", "rad", "N").
   std::vector<std::pair<std::string, std::string>> units;
   std::string integrator;     ///< the integrator name it was built with ("none": quasi-static)
+  /// The robot's URDF for a problem on a robot (written next to its trajectory as FILE.urdf, for
+  /// marmot stream); empty otherwise.
+  std::string urdf;
   /// What a trajectory file of a solution holds: the solution plus derived quantities (the MARM
   /// scenarios add v, a, tau and every contact wrench by inverse dynamics). Null: the solution.
   std::function<ocp::Solution(const ocp::Solution&)> trajectory;
