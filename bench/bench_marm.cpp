@@ -1,6 +1,7 @@
 // bench_marm: the MARM scenarios with every backend in one process; prints a markdown table of
 // status, cost, violation, iterations and time, and (with --terms) each term's worst violation.
 //   bench_marm [--nodes N] [--solvers ceres,ipopt] [--no-collision] [--verbose] [--terms]
+//              [--thigh L --shin L] [--effort-scale S] [--max-time S] [--codesign l1,l2,...]
 #include <cstring>
 #include <iomanip>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "marmot/ocp/transcription.hpp"
+#include "marmot/problems/marm/marm_scenarios.hpp"
 #include "marmot/problems/marm/single_stance.hpp"
 #include "marmot/solvers/solver.hpp"
 
@@ -46,7 +48,7 @@ int main(int argc, char** argv) {
   std::vector<double> continuation;
   std::vector<std::string> codesign;
   bool two_phase = false;
-  auto parameters = marmot::marm::MarmParameters::preset(marmot::marm::MarmPreset::Final);
+  auto parameters = marmot::marm::singleStanceParameters();  // the registry's robot (co-designed links)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
