@@ -5,6 +5,7 @@
 #include "commands/stream_command.hpp"
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <array>
 #include <atomic>
@@ -196,12 +197,18 @@ void runStream(const StreamArgs& a) {
   options.safety.feedback_timeout = a.feedback_timeout;
   options.safety.max_consecutive_missed = a.max_missed;
   options.interrupt = &g_interrupted;
-  if (!a.quiet)
-    options.on_progress = [](const executor::ExecutorProgress& p) {
-      std::fprintf(stderr, "\r%-6s %7.2f / %.2f s streamed | tracking %.4f (max %.4f) | missed deadlines %llu   ",
-                   p.phase.c_str(), p.streamed, p.duration, p.tracking_error, p.max_tracking_error,
-                   static_cast<unsigned long long>(p.missed_deadlines));
+  if (!a.quiet) {
+    // On a terminal the line is rewritten in place; into a file or pipe, one line per second.
+    const bool terminal = isatty(fileno(stderr)) != 0;
+    auto last_line = std::make_shared<double>(-1.0);
+    options.on_progress = [terminal, last_line](const executor::ExecutorProgress& p) {
+      if (!terminal && p.loop_time - *last_line < 1.0) return;
+      *last_line = p.loop_time;
+      std::fprintf(stderr, "%s%-6s %7.2f / %.2f s streamed | tracking %.4f (max %.4f) | missed deadlines %llu%s",
+                   terminal ? "\r" : "", p.phase.c_str(), p.streamed, p.duration, p.tracking_error, p.max_tracking_error,
+                   static_cast<unsigned long long>(p.missed_deadlines), terminal ? "   " : "\n");
     };
+  }
   std::unique_ptr<executor::LoopClock> clock;
   if (a.fast) {
     if (a.backend != "mujoco" && a.backend != "dry-run") throw UsageError("--fast needs the mujoco or dry-run backend");
