@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "comma_list.hpp"
 #include "executor/executor_fixtures.hpp"
 #include "marmot/executor/executor.hpp"
 #include "marmot/executor/mujoco_controller.hpp"
@@ -149,13 +150,6 @@ void printTable(const std::vector<Row>& rows) {
   }
 }
 
-std::vector<std::string> splitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 double positiveNumber(const std::string& flag, const char* text) {
   char* end = nullptr;
@@ -172,7 +166,7 @@ Settings parse(int argc, char** argv) {
     const char* value = argv[++i];
     if (flag == "--seconds") s.seconds = positiveNumber(flag, value);
     else if (flag == "--rate") s.rate_hz = positiveNumber(flag, value);
-    else if (flag == "--backends") s.backends = splitList(value);
+    else if (flag == "--backends") s.backends = marmot::bench::splitCommaList(value);
     else throw std::invalid_argument("unknown option " + flag + " (--seconds, --rate, --backends mujoco,udp)");
   }
   for (const std::string& b : s.backends)

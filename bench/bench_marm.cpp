@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "comma_list.hpp"
 #include "marmot/ocp/transcription.hpp"
 #include "marmot/problems/marm/marm_scenarios.hpp"
 #include "marmot/problems/marm/single_stance.hpp"
@@ -17,12 +18,6 @@
 
 namespace {
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) out.push_back(item);
-  return out;
-}
 
 void printTerms(const marmot::ocp::Solution& s) {
   for (const auto& t : s.terms) {
@@ -53,18 +48,18 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     auto value = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
     if (a == "--nodes") settings.nodes = std::stoi(value());
-    else if (a == "--solvers") solvers = split(value());
+    else if (a == "--solvers") solvers = marmot::bench::splitCommaList(value());
     else if (a == "--no-collision") settings.self_collision = false;
     else if (a == "--verbose") verbose = true;
     else if (a == "--terms") terms = true;
     else if (a == "--max-time") max_time = std::stod(value());
     else if (a == "--effort-scale") settings.effort_scale = std::stod(value());
     else if (a == "--two-phase") two_phase = true;
-    else if (a == "--codesign") codesign = split(value());
+    else if (a == "--codesign") codesign = marmot::bench::splitCommaList(value());
     else if (a == "--posture-starts") settings.posture_starts = std::stoi(value());
     else if (a == "--thigh") parameters.thigh_length = std::stod(value());
     else if (a == "--shin") parameters.shin_length = std::stod(value());
-    else if (a == "--continuation") for (const std::string& v : split(value())) continuation.push_back(std::stod(v));
+    else if (a == "--continuation") for (const std::string& v : marmot::bench::splitCommaList(value())) continuation.push_back(std::stod(v));
     else {
       std::cerr << "usage: bench_marm [--nodes N] [--solvers a,b] [--no-collision] [--verbose] [--terms] [--max-time S]\n";
       return 2;

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "comma_list.hpp"
 #include "marmot/problems/problem_spec.hpp"
 #include "marmot/solvers/backends.hpp"
 #include "marmot/solvers/solver.hpp"
@@ -59,13 +60,6 @@ struct Run {
   std::optional<Result> restart;
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 Settings parse(int argc, char** argv) {
   Settings s;
@@ -79,8 +73,8 @@ Settings parse(int argc, char** argv) {
     else if (a == "--integrator") s.integrator = value();
     else if (a == "--sizes") {
       s.sizes.clear();
-      for (const auto& n : split(value())) s.sizes.push_back(std::stoi(n));
-    } else if (a == "--solvers") s.solvers = split(value());
+      for (const auto& n : marmot::bench::splitCommaList(value())) s.sizes.push_back(std::stoi(n));
+    } else if (a == "--solvers") s.solvers = marmot::bench::splitCommaList(value());
     else if (a == "--nlopt-budget") s.nlopt_budget_s = std::stod(value());
     else if (a == "--tol-constraint") s.constraint_tolerance = std::stod(value());
     else if (a == "--tol-optimality") s.optimality_tolerance = std::stod(value());

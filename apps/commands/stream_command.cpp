@@ -9,8 +9,6 @@
 
 #include <array>
 #include <atomic>
-#include <fstream>
-#include <sstream>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -26,6 +24,7 @@
 #include "marmot/executor/trajectory_csv.hpp"
 #include "marmot/executor/trajectory_validation.hpp"
 #include "marmot/executor/udp_controller.hpp"
+#include "marmot/ocp/trajectory_io.hpp"
 
 namespace marmot::cli {
 namespace {
@@ -53,51 +52,37 @@ executor::Feedforward parseFeedforward(const std::string& s) {
   throw UsageError("--feedforward must be auto, trajectory, inverse-dynamics, gravity, gravity-compensation or none, not '" + s + "'");
 }
 
-/// The free-flyer pose columns q.<root>/x, /y, /z, /qx, /qy, /qz, /qw of a marmot trajectory CSV
-/// (ocp/trajectory_io: a floating-base model's q) at its first and last rows.
+/// The free-flyer pose (x, y, z, qx, qy, qz, qw) at the first and last node of a marmot trajectory
+/// (ocp/trajectory_io: the components <root>/x ... <root>/qw of a floating-base model's q).
 struct BasePoses {
   std::array<double, 7> first{}, last{};
 };
 BasePoses readBasePoses(const std::string& path) {
-  std::ifstream in(path);
-  std::string header, line, first_row, last_row;
-  if (!std::getline(in, header)) throw std::runtime_error("'" + path + "': no header line");
-  while (std::getline(in, line))
-    if (!line.empty()) (first_row.empty() ? first_row : last_row) = line;
-  if (last_row.empty()) last_row = first_row;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
-    return out;
-  };
-  const std::vector<std::string> names = split(header);
+  ocp::TrajectoryFile file;
+  try {
+    file = ocp::readTrajectory(path);
+  } catch (const ocp::TrajectoryFormatError& e) {
+    throw UsageError(std::string("--floating-base needs a marmot trajectory with its sidecar: ") + e.what());
+  }
+  const ocp::Solution& s = file.solution;
   const char* suffix[] = {"/x", "/y", "/z", "/qx", "/qy", "/qz", "/qw"};
-  std::array<int, 7> column{};
-  std::string root;
-  for (int c = 0; c < 7; ++c) {
-    column[c] = -1;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      const std::string& n = names[i];
-      const std::string sfx = suffix[c];
-      if (n.rfind("q.", 0) != 0 || n.size() <= sfx.size() + 2 || n.compare(n.size() - sfx.size(), sfx.size(), sfx) != 0)
-        continue;
-      const std::string prefix = n.substr(2, n.size() - 2 - sfx.size());
-      if (root.empty() || prefix == root) root = prefix, column[c] = static_cast<int>(i);
+  auto endsWith = [](const std::string& n, const std::string& sfx) {
+    return n.size() > sfx.size() && n.compare(n.size() - sfx.size(), sfx.size(), sfx) == 0;
+  };
+  for (std::size_t v = 0; v < s.variable_names.size(); ++v) {
+    const auto& names = s.component_names[v];
+    for (std::size_t c = 0; c + 7 <= names.size(); ++c) {
+      const std::string root = names[c].substr(0, names[c].size() - 2);
+      bool match = endsWith(names[c], "/x");
+      for (int k = 0; match && k < 7; ++k) match = names[c + k] == root + suffix[k];
+      if (!match) continue;
+      BasePoses out;
+      for (int k = 0; k < 7; ++k) out.first[k] = s.values[v].front()[c + k], out.last[k] = s.values[v].back()[c + k];
+      return out;
     }
-    if (column[c] < 0)
-      throw UsageError("--floating-base: '" + path + "' has no q.<root>" + suffix[c] +
-                       " column (a marmot trajectory of a floating-base model holds q.<root>/x ... /qw)");
   }
-  BasePoses out;
-  const std::vector<std::string> f = split(first_row), l = split(last_row);
-  for (int c = 0; c < 7; ++c) {
-    if (column[c] >= static_cast<int>(f.size()) || column[c] >= static_cast<int>(l.size()))
-      throw std::runtime_error("'" + path + "': a row is shorter than its header");
-    out.first[c] = std::stod(f[column[c]]);
-    out.last[c] = std::stod(l[column[c]]);
-  }
-  return out;
+  throw UsageError("--floating-base: '" + path + "' has no <root>/x ... <root>/qw components (a marmot trajectory "
+                   "of a floating-base model holds them in q)");
 }
 
 json resultJson(const executor::ExecutorResult& r, const std::string& backend) {

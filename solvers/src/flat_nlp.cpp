@@ -62,16 +62,16 @@ FlatNlp::FlatNlp(const ocp::Transcription& nlp, Point reference) : nlp_(nlp), re
     for (int b : instances[i].blocks)
       if (b >= 0 && std::find(h.blocks.begin(), h.blocks.end(), b) == h.blocks.end()) h.blocks.push_back(b);
     if (h.blocks.empty()) continue;
-    std::vector<int> cols;
-    for (int b : h.blocks)
-      for (int c = 0; c < nlp.blocks()[b].ndx; ++c) cols.push_back(nlp.blocks()[b].tangent_offset + c);
-    h.size = static_cast<int>(cols.size());
+    for (int b : h.blocks) {
+      h.offsets.push_back(h.size());
+      for (int c = 0; c < nlp.blocks()[b].ndx; ++c) h.cols.push_back(nlp.blocks()[b].tangent_offset + c);
+    }
     h.first_entry = static_cast<int>(hess_rows_.size());
-    for (int r = 0; r < h.size; ++r)
-      for (int c = 0; c < h.size; ++c)
-        if (cols[r] >= cols[c]) {
-          hess_rows_.push_back(cols[r]);
-          hess_cols_.push_back(cols[c]);
+    for (int r = 0; r < h.size(); ++r)
+      for (int c = 0; c < h.size(); ++c)
+        if (h.cols[r] >= h.cols[c]) {
+          hess_rows_.push_back(h.cols[r]);
+          hess_cols_.push_back(h.cols[c]);
         }
     hessian_layout_.push_back(std::move(h));
   }
@@ -139,41 +139,38 @@ MatX<double> FlatNlp::chainAt(int i, const VecX<double>& zb, const VecX<double>&
       VecX<double>::Zero(b.ndx), b.ndx);
 }
 
-void FlatNlp::instanceGradient(int instance, const std::vector<int>& blocks, double obj_factor, const double* lambda,
-                               VecX<double>& grad) {
-  const auto& inst = nlp_.instances()[instance];
-  const ocp::Term& term = nlp_.termOf(inst);
-  VecX<double> r;
+MatX<double> FlatNlp::stackedJacobian(const HessianLayout& h, VecX<double>& r) const {
+  const auto& inst = nlp_.instances()[h.instance];
   std::vector<MatX<double>> jac;
   evaluateInZ(inst, r, jac);
-  VecX<double> seed;
-  switch (term.kind) {
-    case TermKind::Residual: seed = 2.0 * obj_factor * term.weight * r; break;
-    case TermKind::Cost: seed = VecX<double>::Constant(1, obj_factor); break;
-    case TermKind::Constraint: seed = Eigen::Map<const VecX<double>>(lambda + inst.row, inst.m); break;
-  }
-  int size = 0;
-  for (int b : blocks) size += nlp_.blocks()[b].ndx;
-  grad.setZero(size);
+  MatX<double> J = MatX<double>::Zero(inst.m, h.size());
   for (std::size_t a = 0; a < inst.blocks.size(); ++a) {
     const int b = inst.blocks[a];
     if (b < 0) continue;
-    int offset = 0;
-    for (int s : blocks) {
-      if (s == b) break;
-      offset += nlp_.blocks()[s].ndx;
-    }
-    grad.segment(offset, nlp_.blocks()[b].ndx) += jac[a].transpose() * seed;
+    const auto slot = std::find(h.blocks.begin(), h.blocks.end(), b) - h.blocks.begin();
+    J.middleCols(h.offsets[slot], nlp_.blocks()[b].ndx) += jac[a];
   }
+  return J;
+}
+
+VecX<double> FlatNlp::instanceGradient(const HessianLayout& h, double obj_factor, const double* lambda) const {
+  const auto& inst = nlp_.instances()[h.instance];
+  const ocp::Term& term = nlp_.termOf(inst);
+  VecX<double> r;
+  const MatX<double> J = stackedJacobian(h, r);
+  switch (term.kind) {
+    case TermKind::Residual: return J.transpose() * (2.0 * obj_factor * term.weight * r);
+    case TermKind::Cost: return J.transpose() * VecX<double>::Constant(1, obj_factor);
+    case TermKind::Constraint: return J.transpose() * Eigen::Map<const VecX<double>>(lambda + inst.row, inst.m);
+  }
+  return VecX<double>::Zero(h.size());
 }
 
 void FlatNlp::hessianValues(const double* z, double obj_factor, const double* lambda, double* values) {
   setPoint(z);
   std::fill(values, values + hess_rows_.size(), 0.0);
-  VecX<double> plus, base;
+  VecX<double> base, r;
   MatX<double> H;
-  VecX<double> r;
-  std::vector<MatX<double>> jac;
   for (const HessianLayout& h : hessian_layout_) {
     const auto& inst = nlp_.instances()[h.instance];
     const ocp::Term& term = nlp_.termOf(inst);
@@ -185,25 +182,14 @@ void FlatNlp::hessianValues(const double* z, double obj_factor, const double* la
     } else if (obj_factor == 0.0) {
       continue;
     }
-    H.setZero(h.size, h.size);
     if (term.kind == TermKind::Residual) {
       // Least squares: the Gauss-Newton Hessian 2 w J^T J (one Jacobian evaluation); the omitted
       // r ∇²r part vanishes as the residuals do, and regularisation residuals are near-linear.
-      evaluateInZ(inst, r, jac);
-      MatX<double> J = MatX<double>::Zero(inst.m, h.size);
-      for (std::size_t a = 0; a < inst.blocks.size(); ++a) {
-        const int b = inst.blocks[a];
-        if (b < 0) continue;
-        int offset = 0;
-        for (int s : h.blocks) {
-          if (s == b) break;
-          offset += nlp_.blocks()[s].ndx;
-        }
-        J.middleCols(offset, nlp_.blocks()[b].ndx) += jac[a];
-      }
+      const MatX<double> J = stackedJacobian(h, r);
       H = 2.0 * obj_factor * term.weight * J.transpose() * J;
     } else {
-      instanceGradient(h.instance, h.blocks, obj_factor, lambda, base);
+      H.setZero(h.size(), h.size());
+      base = instanceGradient(h, obj_factor, lambda);
     }
     int col = 0;
     for (int b : h.blocks) {
@@ -219,20 +205,16 @@ void FlatNlp::hessianValues(const double* z, double obj_factor, const double* la
         zb[c] += step;
         x_[b] = block.euclidean ? VecX<double>(reference_[b] + zb) : block.space->integrate(reference_[b], zb);
         chain_[b] = chainAt(b, zb, x_[b]);
-        instanceGradient(h.instance, h.blocks, obj_factor, lambda, plus);
-        H.col(col) = (plus - base) / step;
+        H.col(col) = (instanceGradient(h, obj_factor, lambda) - base) / step;
       }
       x_[b] = x_saved;
       chain_[b] = chain_saved;
     }
     // Symmetrise and write the lower triangle (global row >= global column), as laid out.
-    std::vector<int> cols;
-    for (int b : h.blocks)
-      for (int c = 0; c < nlp_.blocks()[b].ndx; ++c) cols.push_back(nlp_.blocks()[b].tangent_offset + c);
     int e = h.first_entry;
-    for (int r = 0; r < h.size; ++r)
-      for (int c = 0; c < h.size; ++c)
-        if (cols[r] >= cols[c]) values[e++] += 0.5 * (H(r, c) + H(c, r));
+    for (int i = 0; i < h.size(); ++i)
+      for (int j = 0; j < h.size(); ++j)
+        if (h.cols[i] >= h.cols[j]) values[e++] += 0.5 * (H(i, j) + H(j, i));
   }
 }
 

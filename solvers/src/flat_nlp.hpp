@@ -97,16 +97,20 @@ class FlatNlp {
   void computeBounds();
   /// M of block i at tangent increment z_b around the reference (empty: identity).
   MatX<double> chainAt(int i, const VecX<double>& zb, const VecX<double>& xb) const;
-  /// Gradient in z of one instance's Lagrangian share, over its distinct blocks (stacked).
-  void instanceGradient(int instance, const std::vector<int>& blocks, double obj_factor, const double* lambda,
-                        VecX<double>& grad);
-  /// Per instance (all kinds): distinct blocks, and where its Hessian entries start.
+  /// Per instance (all kinds): distinct blocks, their stacked columns, where its Hessian entries start.
   struct HessianLayout {
     int instance = 0;
     std::vector<int> blocks;
-    int size = 0;  ///< stacked tangent size
+    std::vector<int> offsets;  ///< per block: its first column in the stack
+    std::vector<int> cols;     ///< global z column of each stacked column
     int first_entry = 0;
+    int size() const { return static_cast<int>(cols.size()); }
   };
+  /// The instance's value r and Jacobian in z over the layout's stacked columns (an argument naming
+  /// a block twice adds up).
+  MatX<double> stackedJacobian(const HessianLayout& h, VecX<double>& r) const;
+  /// Gradient in z of one instance's Lagrangian share, over the layout's stacked columns.
+  VecX<double> instanceGradient(const HessianLayout& h, double obj_factor, const double* lambda) const;
   std::vector<HessianLayout> hessian_layout_;
   std::vector<int> hess_rows_, hess_cols_;
 
