@@ -8,6 +8,7 @@ marmot_add_library(executor
     src/command_log.cpp
     src/control_handle.cpp
     src/crc32.cpp
+    src/default_gains.cpp
     src/dry_run_controller.cpp
     src/executor.cpp
     src/interpolation.cpp
@@ -17,6 +18,7 @@ marmot_add_library(executor
     src/mujoco_controller.cpp
     src/mujoco_simulation.cpp
     src/protocol.cpp
+    src/reflected_inertia.cpp
     src/safety.cpp
     src/timing_statistics.cpp
     src/trajectory_csv.cpp

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "common/json_output.hpp"
 #include "common/usage_error.hpp"
@@ -35,7 +36,10 @@ extern "C" void onInterrupt(int) { g_interrupted.store(true); }
 struct StreamArgs {
   std::string trajectory, urdf, backend = "dry-run", log, weld, feedforward = "auto", report_link;
   bool floating_base = false;
-  double rate = 1000, slowdown = 1, stiffness = 100, damping = 5;
+  double rate = 1000, slowdown = 1;
+  std::optional<double> stiffness, damping;  // unset: from the model (executor/default_gains.hpp)
+  double saturation_angle = executor::ModelGainOptions{}.saturation_angle;
+  double damping_ratio = executor::ModelGainOptions{}.damping_ratio;
   double max_tracking_error = 0.1, feedback_timeout = 0.05, final_hold = 0.5;
   int max_missed = 10;
   bool allow_remote = false, fast = false, quiet = false;
@@ -125,11 +129,22 @@ json resultJson(const executor::ExecutorResult& r, const std::string& backend) {
 void runStream(const StreamArgs& a) {
   if (!(a.rate > 0)) throw UsageError("--rate must be > 0");
   if (!(a.slowdown >= 1e-3)) throw UsageError("--slowdown must be >= 0.001");
+  if (!(a.saturation_angle > 0) || !(a.damping_ratio >= 0))
+    throw UsageError("--saturation-angle must be > 0 and --damping-ratio >= 0");
   const Model model = buildModelFromUrdfFile(a.urdf, UrdfOptions{false, false, [](const std::string& w) {
                                                        std::cerr << "marmot: warning: " << w << "\n";
                                                      }});
   executor::LoadedTrajectory loaded = executor::loadTrajectoryCsv(a.trajectory, model);
   const executor::JointTrajectory& trajectory = loaded.trajectory;
+  // The robot with its floating base: the default gains' reflected inertia (a stance joint moves
+  // the whole robot) and the plan's --report-link position.
+  std::optional<Model> floating;
+  if (a.floating_base) {
+    UrdfOptions uo;
+    uo.floating_base = true;
+    uo.on_warning = [](const std::string&) {};
+    floating = buildModelFromUrdfFile(a.urdf, uo);
+  }
   if (!a.quiet && !loaded.ignored_columns.empty())
     std::cerr << "marmot: " << loaded.ignored_columns.size() << " column(s) not streamed (not q/v/a/tau of a 1-DoF joint)\n";
   executor::requireValidTrajectory(trajectory, model);  // before any backend is opened
@@ -175,6 +190,12 @@ void runStream(const StreamArgs& a) {
   options.slowdown = a.slowdown;
   options.stiffness = a.stiffness;
   options.damping = a.damping;
+  options.model_gains.saturation_angle = a.saturation_angle;
+  options.model_gains.damping_ratio = a.damping_ratio;
+  if (floating) {
+    options.model_gains.floating_model = &*floating;
+    options.model_gains.welded_link = a.weld;
+  }
   options.feedforward = parseFeedforward(a.feedforward);
   options.final_hold = a.final_hold;
   options.log_path = a.log;
@@ -205,6 +226,7 @@ void runStream(const StreamArgs& a) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, &previous);
   executor::Executor ex(model, *controller, options, clock.get());
+  if (!a.quiet) std::fprintf(stderr, "marmot: gains: %s\n", ex.gains(trajectory).summary().c_str());
   executor::ExecutorResult result;
   try {
     result = ex.run(trajectory);
@@ -218,10 +240,7 @@ void runStream(const StreamArgs& a) {
   if (!a.report_link.empty()) {
     if (!sim) throw UsageError("--report-link needs the mujoco backend");
     // Where the link ends in the simulation against where the plan puts it at the last node.
-    UrdfOptions uo;
-    uo.floating_base = a.floating_base;
-    uo.on_warning = [](const std::string&) {};
-    const Model planned = buildModelFromUrdfFile(a.urdf, uo);
+    const Model& planned = floating ? *floating : model;
     VecX<double> q = neutralConfiguration(planned);
     if (a.floating_base) {
       const auto last = readBasePoses(a.trajectory).last;
@@ -255,8 +274,18 @@ void addStreamCommand(CLI::App& app) {
   c->add_option("--slowdown", args->slowdown, "Play the trajectory this many times slower")->capture_default_str();
   c->add_option("--log", args->log, "Log every command and state to this file (flushed every 100 ms)");
   c->add_option("--weld", args->weld, "mujoco backend: latch this link to the world where it starts");
-  c->add_option("--stiffness", args->stiffness, "Joint stiffness sent with every command, N m/rad")->capture_default_str();
-  c->add_option("--damping", args->damping, "Joint damping sent with every command, N m s/rad")->capture_default_str();
+  c->add_option("--stiffness", args->stiffness,
+                "Joint stiffness sent with every command, N m/rad (default: each joint's effort limit / "
+                "--saturation-angle; 100 without a limit)");
+  c->add_option("--damping", args->damping,
+                "Joint damping sent with every command, N m s/rad (default: --damping-ratio on each joint's "
+                "reflected inertia, with --floating-base and --weld that of the robot standing on the welded link; "
+                "5 without an effort limit)");
+  c->add_option("--saturation-angle", args->saturation_angle,
+                "Default stiffness: the position error, rad, at which it alone reaches the joint's effort limit")
+      ->capture_default_str();
+  c->add_option("--damping-ratio", args->damping_ratio, "Default damping: this ratio on the reflected inertia")
+      ->capture_default_str();
   c->add_option("--feedforward", args->feedforward,
                 "auto | trajectory | inverse-dynamics | gravity | gravity-compensation | none")->capture_default_str();
   c->add_option("--max-tracking-error", args->max_tracking_error, "Abort above this |q_cmd - q|, rad")->capture_default_str();

@@ -84,7 +84,8 @@ void checkOptions(const ExecutorOptions& o, int joints) {
   std::vector<std::string> bad;
   if (!positive(o.rate_hz) || o.rate_hz > 100000) bad.push_back("rate must be in (0, 100000] Hz");
   if (!std::isfinite(o.slowdown) || o.slowdown < 1e-3) bad.push_back("slow-down factor must be >= 0.001");
-  if (!nonnegative(o.stiffness) || !nonnegative(o.damping)) bad.push_back("stiffness and damping must be >= 0");
+  if ((o.stiffness && !nonnegative(*o.stiffness)) || (o.damping && !nonnegative(*o.damping)))
+    bad.push_back("stiffness and damping must be >= 0");
   if (o.stiffness_per_joint.size() != 0 && o.stiffness_per_joint.size() != joints)
     bad.push_back("stiffness_per_joint needs one value per controller joint");
   if (o.damping_per_joint.size() != 0 && o.damping_per_joint.size() != joints)
@@ -114,6 +115,18 @@ Executor::Executor(const Model& model, JointController& controller, ExecutorOpti
 
 Executor::~Executor() = default;
 
+JointGains Executor::gains(const JointTrajectory& trajectory) const {
+  const std::vector<std::string>& names = controller_.jointNames();
+  const auto n = static_cast<Eigen::Index>(names.size());
+  checkOptions(options_, static_cast<int>(n));
+  const auto given = [n](const Eigen::VectorXd& per_joint, const std::optional<double>& all) -> Eigen::VectorXd {
+    if (per_joint.size()) return per_joint;
+    return all ? Eigen::VectorXd::Constant(n, *all) : Eigen::VectorXd();
+  };
+  return modelGains(model_, names, trajectory, given(options_.stiffness_per_joint, options_.stiffness),
+                    given(options_.damping_per_joint, options_.damping), options_.model_gains);
+}
+
 ExecutorResult Executor::run(const JointTrajectory& trajectory) {
   const std::vector<std::string>& names = controller_.jointNames();
   const int n = static_cast<int>(names.size());
@@ -134,10 +147,9 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
                                 " needs a fixed-base model; give the trajectory an effort column instead");
 
   // Per-joint constants, controller order.
-  Eigen::VectorXd stiffness = options_.stiffness_per_joint.size() ? options_.stiffness_per_joint
-                                                                  : Eigen::VectorXd::Constant(n, options_.stiffness);
-  Eigen::VectorXd damping = options_.damping_per_joint.size() ? options_.damping_per_joint
-                                                              : Eigen::VectorXd::Constant(n, options_.damping);
+  const JointGains gains = this->gains(trajectory);
+  const Eigen::VectorXd& stiffness = gains.stiffness;
+  const Eigen::VectorXd& damping = gains.damping;
   Eigen::VectorXd lower(n), upper(n);
   for (int j = 0; j < n; ++j) {
     const Joint& joint = model_.joints[model_.jointIndex(names[j])];
@@ -157,6 +169,7 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
 
   ExecutorResult result;
   result.played_duration = interpolator.duration();
+  result.gains = gains;
 
   // 1. The robot's first state.
   StateFrame state;
@@ -221,7 +234,10 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
   int consecutive_missed = 0;
   double next_progress = 0;
   std::uint32_t sequence = 0;
-  if (log) log->logEvent(0.0, "start: " + controller_.describe() + ", ramp-in " + std::to_string(ramp_time) + " s");
+  if (log) {
+    log->logEvent(0.0, "start: " + controller_.describe() + ", ramp-in " + std::to_string(ramp_time) + " s");
+    log->logEvent(0.0, "gains: " + gains.summary());
+  }
 
   const auto loopTime = [&](std::int64_t ns) { return (ns - origin) * 1e-9 + period; };
 

@@ -1,5 +1,5 @@
 # The executor: validation, interpolation, loop timing, safety aborts, MuJoCo backend (gravity
-# compensation, repeatability, weld), UDP protocol and link (loopback only). Bounded in time.
+# compensation, repeatability, weld), model-derived gains, UDP protocol and link (loopback only). Bounded in time.
 find_package(ZLIB REQUIRED)  # zlib's crc32 as the oracle for ours
 
 add_library(marmot_executor_fixtures STATIC executor_fixtures.cpp)
@@ -11,5 +11,6 @@ marmot_add_test(test_executor_trajectory SOURCES test_trajectory.cpp LIBS marmot
 marmot_add_test(test_executor_loop SOURCES test_loop.cpp LIBS marmot_executor_fixtures SERIAL)
 marmot_add_test(test_executor_safety SOURCES test_safety.cpp LIBS marmot_executor_fixtures)
 marmot_add_test(test_executor_mujoco SOURCES test_mujoco_backend.cpp LIBS marmot_executor_fixtures)
+marmot_add_test(test_executor_default_gains SOURCES test_default_gains.cpp LIBS marmot::executor)
 marmot_add_test(test_executor_protocol SOURCES test_protocol.cpp LIBS marmot::executor ZLIB::ZLIB)
 marmot_add_test(test_executor_udp SOURCES test_udp_link.cpp LIBS marmot_executor_fixtures SERIAL)

@@ -136,10 +136,11 @@ TEST(SingleStance, SolvesWithinEveryLimitAndDumpsConsistentInverseDynamics) {
   EXPECT_TRUE(report.withinLimits());
 
   // Streamed into the MuJoCo MARM (floating base, stance foot welded where it starts) with the
-  // dumped feed-forward torques: the swing TCP ends within 2.5 mm of the plan. Gains: the robot
-  // balanced on one foot has a gravity stiffness of about m g h = 106 kg x 9.81 x 0.8 m = 830 N m
-  // per rad at the stance joints, so the joint stiffness must exceed it (100 N m/rad falls over);
-  // with 3000 N m/rad the damping is set near half of critical, 600 N m s/rad.
+  // dumped feed-forward torques and the executor's default gains: the swing TCP ends within 2.5 mm
+  // of the plan. The defaults come from the model (executor/default_gains.hpp): stiffness from the
+  // effort limits (6667 / 3333 N m/rad, far above the ~830 N m/rad gravity stiffness of the robot
+  // balanced on one foot), damping from the reflected inertia of the robot standing on the welded
+  // foot, which the executor gets from the floating-base model.
   const std::string urdf_path = path + ".urdf";
   {
     std::ofstream u(urdf_path);
@@ -159,8 +160,11 @@ TEST(SingleStance, SolvesWithinEveryLimitAndDumpsConsistentInverseDynamics) {
   executor::MujocoController robot(sim);
   executor::SimulatedClock clock;
   executor::ExecutorOptions eo;
-  eo.stiffness = 3000;
-  eo.damping = 600;  // about half of critical for ~50 kg m^2 about the stance foot
+  UrdfOptions floating = fixed;
+  floating.floating_base = true;
+  const Model standing = buildModelFromUrdfFile(urdf_path, floating);
+  eo.model_gains.floating_model = &standing;
+  eo.model_gains.welded_link = marmTcpFrame(1);
   executor::Executor ex(arm_model, robot, eo, &clock);
   const executor::ExecutorResult streamed = ex.run(loaded.trajectory);
   std::filesystem::remove(path);
@@ -171,8 +175,8 @@ TEST(SingleStance, SolvesWithinEveryLimitAndDumpsConsistentInverseDynamics) {
   forwardKinematics<double>(m, fk, q.back());
   const Vec3<double> planned = framePlacement<double>(m, fk, m.frameIndex(marmTcpFrame(2))).p;
   const double tcp_error = (sim.bodyPosition(marmTcpFrame(2)) - planned).norm();
-  std::cout << "[ stream   ] max joint tracking error " << streamed.max_tracking_error << " rad, swing TCP error at the goal "
-            << tcp_error * 1e3 << " mm\n";
+  std::cout << "[ stream   ] gains " << streamed.gains.summary() << "\n[ stream   ] max joint tracking error "
+            << streamed.max_tracking_error << " rad, swing TCP error at the goal " << tcp_error * 1e3 << " mm\n";
   EXPECT_LT(tcp_error, 2.5e-3);
   EXPECT_LT(streamed.max_tracking_error, 0.01);
 }

@@ -18,6 +18,7 @@
 
 #include "marmot/dynamics/model.hpp"
 #include "marmot/executor/control_handle.hpp"
+#include "marmot/executor/default_gains.hpp"
 #include "marmot/executor/joint_controller.hpp"
 #include "marmot/executor/joint_trajectory.hpp"
 #include "marmot/executor/loop_clock.hpp"
@@ -43,10 +44,13 @@ const char* toString(Feedforward f);
 struct ExecutorOptions {
   double rate_hz = 1000.0;
   double slowdown = 1.0;
-  /// Joint impedance sent with every command (N m / rad, N m s / rad), the same for every joint;
-  /// per-joint values (controller order) override when not empty.
-  double stiffness = 100.0, damping = 5.0;
+  /// Joint impedance sent with every command (N m / rad, N m s / rad). A value is the same for
+  /// every joint; per-joint values (controller order) override it when not empty. Unset: derived
+  /// from the model per joint (default_gains.hpp: stiffness from the effort limit, damping from the
+  /// reflected inertia; set model_gains.floating_model and welded_link for a robot on a welded foot).
+  std::optional<double> stiffness, damping;
   Eigen::VectorXd stiffness_per_joint, damping_per_joint;
+  ModelGainOptions model_gains;
   Feedforward feedforward = Feedforward::Automatic;
   /// Ramp-in duration: max(min_ramp_time, largest |q0 - q_measured| / ramp_speed).
   double ramp_speed = 0.5;  ///< rad/s (or m/s)
@@ -90,6 +94,7 @@ struct ExecutorResult {
   double played_duration = 0;
   std::uint64_t commands_sent = 0, states_received = 0;
   std::vector<JointTracking> tracking; ///< streaming and final hold
+  JointGains gains;                    ///< the stiffness and damping sent
   double max_tracking_error = 0, rms_tracking_error = 0;
   TimingReport timing;
   LinkStatistics link;
@@ -112,6 +117,11 @@ class Executor {
   /// trajectory is refused, std::invalid_argument for bad options or a trajectory that does not
   /// name every joint of the controller, std::runtime_error if no first state arrives.
   ExecutorResult run(const JointTrajectory& trajectory);
+
+  /// The stiffness and damping run() sends for this trajectory (controller order): the options'
+  /// values where given, the model's (default_gains.hpp) elsewhere. Throws std::invalid_argument
+  /// for bad gain options.
+  JointGains gains(const JointTrajectory& trajectory) const;
 
  private:
   struct Impl;
