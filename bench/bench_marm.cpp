@@ -2,6 +2,8 @@
 // status, cost, violation, iterations and time, and (with --terms) each term's worst violation.
 //   bench_marm [--nodes N] [--solvers ceres,ipopt] [--no-collision] [--verbose] [--terms]
 //              [--thigh L --shin L] [--effort-scale S] [--max-time S] [--codesign l1,l2,...]
+//              [--double-codesign l1,l2,...] [--scenarios name1,name2,...]
+// --scenarios solves registry problems (marmot solve's names) with each solver, in one run.
 #include <cstring>
 #include <iomanip>
 #include <iostream>
@@ -13,7 +15,9 @@
 #include "comma_list.hpp"
 #include "marmot/ocp/transcription.hpp"
 #include "marmot/problems/marm/marm_scenarios.hpp"
+#include "marmot/problems/marm/double_stance.hpp"
 #include "marmot/problems/marm/single_stance.hpp"
+#include "marmot/problems/problem_spec.hpp"
 #include "marmot/solvers/solver.hpp"
 
 namespace {
@@ -41,7 +45,7 @@ int main(int argc, char** argv) {
   bool verbose = false, terms = false;
   double max_time = 600;
   std::vector<double> continuation;
-  std::vector<std::string> codesign;
+  std::vector<std::string> codesign, double_codesign, scenarios;
   bool two_phase = false;
   auto parameters = marmot::marm::singleStanceParameters();  // the registry's robot (co-designed links)
   for (int i = 1; i < argc; ++i) {
@@ -56,6 +60,8 @@ int main(int argc, char** argv) {
     else if (a == "--effort-scale") settings.effort_scale = std::stod(value());
     else if (a == "--two-phase") two_phase = true;
     else if (a == "--codesign") codesign = marmot::bench::splitCommaList(value());
+    else if (a == "--double-codesign") double_codesign = marmot::bench::splitCommaList(value());
+    else if (a == "--scenarios") scenarios = marmot::bench::splitCommaList(value());
     else if (a == "--posture-starts") settings.posture_starts = std::stoi(value());
     else if (a == "--thigh") parameters.thigh_length = std::stod(value());
     else if (a == "--shin") parameters.shin_length = std::stod(value());
@@ -85,6 +91,51 @@ int main(int argc, char** argv) {
         std::cout << "| " << t << " | " << sh << " | " << b->start.effort_ratio << " | " << b->start.worst_joint << " | "
                   << b->start.converged << "/" << b->start.starts << " |" << std::endl;
       }
+    return 0;
+  }
+  if (!double_codesign.empty()) {
+    // Double stance: the least effort ratio of the start and goal postures (limbs 1 and 3 latched,
+    // limb 2 at its start / goal socket), without and with the tile on limb 2.
+    std::cout << "| thigh (m) | shin (m) | tile | start effort ratio (worst joint) | goal effort ratio (worst joint) |\n"
+                 "|---|---|---|---|---|\n";
+    for (const std::string& t : double_codesign)
+      for (const std::string& sh : double_codesign)
+        for (bool tile : {false, true}) {
+          auto pr = parameters;
+          pr.thigh_length = std::stod(t);
+          pr.shin_length = std::stod(sh);
+          marmot::marm::DoubleStanceSettings ds;
+          ds.nodes = 4;
+          ds.tile = tile;
+          ds.posture_starts = settings.posture_starts;
+          std::cout << "| " << t << " | " << sh << " | " << (tile ? "yes" : "no") << " | ";
+          try {
+            const auto b = marmot::marm::buildDoubleStance(pr, ds);
+            std::cout << b.start.effort_ratio << " (" << b.start.worst_joint << ") | " << b.goal.effort_ratio << " ("
+                      << b.goal.worst_joint << ") |" << std::endl;
+          } catch (const std::exception& e) {
+            std::cout << "none found | " << e.what() << " |" << std::endl;
+          }
+        }
+    return 0;
+  }
+  if (!scenarios.empty()) {
+    std::cout << "| scenario | N | solver | status | cost | max violation | iterations | time (s) |\n"
+                 "|---|---|---|---|---|---|---|---|\n";
+    for (const std::string& scenario : scenarios) {
+      const auto& spec = marmot::problems::findProblem(scenario);
+      const auto b = spec.build({settings.nodes, ""});
+      for (const std::string& name : solvers) {
+        marmot::solvers::Options options;
+        options.verbosity = verbose ? 1 : 0;
+        options.max_time_s = max_time;
+        const auto r = marmot::solvers::makeSolver(name)->solve(*b.problem, options);
+        std::cout << "| " << scenario << " | " << b.problem->N() << " | " << r.solver << " | "
+                  << marmot::solvers::toString(r.status) << " | " << r.cost << " | " << r.max_violation << " | "
+                  << r.iterations << " | " << r.time_s << " |" << std::endl;
+        if (terms) printTerms(r.solution);
+      }
+    }
     return 0;
   }
   const auto built = marmot::marm::buildSingleStance(parameters, settings);

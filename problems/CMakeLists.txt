@@ -14,8 +14,11 @@ marmot_add_library(problems
     src/marm/marm_posture.cpp
     src/marm/marm_scenarios.cpp
     src/marm/marm_urdf.cpp
+    src/marm/double_stance.cpp
     src/marm/single_stance.cpp
-    src/marm/single_stance_report.cpp
+    src/marm/single_stance_0g.cpp
+    src/marm/stance_report.cpp
+    src/marm/stance_tools.cpp
     src/marm/solid_inertia.cpp
     src/marm/urdf_writer.cpp
   PUBLIC_DEPS marmot::solvers marmot::constraints)

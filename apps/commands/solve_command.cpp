@@ -4,6 +4,7 @@
 // (e.g. the trajectory cannot be written).
 #include "commands/solve_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -104,8 +105,11 @@ void runSolve(const SolveRequest& req) {
     printJson(doc);
   } else {
     std::ostream& o = std::cout;
+    // Keys padded to the longest (output names can be long: start_posture_effort_ratio).
+    std::size_t width = 15;
+    for (const auto& [k, v] : outputs) width = std::max(width, k.size() + 2);
     auto row = [&](const std::string& key, const std::string& value) {
-      o << std::left << std::setw(15) << key << value << "\n";
+      o << std::left << std::setw(static_cast<int>(width)) << key << value << "\n";
     };
     row("problem", spec->name + " (N = " + std::to_string(built.problem->N()) + ", integrator " + built.integrator + ")");
     row("solver", solver_name);

@@ -1,5 +1,6 @@
 #include "marmot/constraints/frame_terms.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "marmot/dynamics/kinematics.hpp"
@@ -16,6 +17,12 @@ int targetOutputSize(TargetMode mode) {
   }
   return 0;
 }
+
+namespace {
+// 1 + cos(theta) is floored here: an exact flip (theta = pi, where the direction of the error is
+// undefined) gives a finite value instead of 0 / 0.
+constexpr double kFlipGuard = 1e-12;
+}  // namespace
 
 template <class Derived>
 FramePlacementTerm<Derived>::FramePlacementTerm(std::shared_ptr<const Model> model, StateLayout layout,
@@ -52,13 +59,18 @@ void FrameTarget::fromPlacement(const SE3<S>& oMf, Eigen::Ref<VecX<S>> out) cons
     row = 3;
   }
   const Mat3<S> Rerr = target.R.transpose() * oMf.R;
+  // sin(theta) alone also vanishes at theta = pi (a flipped frame, an axis pointing the wrong way);
+  // the factor 2 / (1 + cos theta) makes the error 2 tan(theta / 2): zero only at the target,
+  // unchanged to first order there, growing without bound towards the flip.
   if (mode_ == TargetMode::Pose || mode_ == TargetMode::Orientation) {
-    out[row + 0] = S(0.5) * (Rerr(2, 1) - Rerr(1, 2));
-    out[row + 1] = S(0.5) * (Rerr(0, 2) - Rerr(2, 0));
-    out[row + 2] = S(0.5) * (Rerr(1, 0) - Rerr(0, 1));
+    const S k = S(1) / std::max(S(0.5) * (Rerr(0, 0) + Rerr(1, 1) + Rerr(2, 2) - S(1)) + S(1), S(kFlipGuard));
+    out[row + 0] = k * (Rerr(2, 1) - Rerr(1, 2));
+    out[row + 1] = k * (Rerr(0, 2) - Rerr(2, 0));
+    out[row + 2] = k * (Rerr(1, 0) - Rerr(0, 1));
   } else if (mode_ == TargetMode::PositionAxis || mode_ == TargetMode::Axis) {
-    out[row + 0] = Rerr(0, 2);
-    out[row + 1] = Rerr(1, 2);
+    const S k = S(2) / std::max(S(1) + Rerr(2, 2), S(kFlipGuard));
+    out[row + 0] = k * Rerr(0, 2);
+    out[row + 1] = k * Rerr(1, 2);
   }
 }
 

@@ -15,6 +15,12 @@ BuiltProblem buildCartPole(const ProblemSettings& settings);
 BuiltProblem buildGoddard(const ProblemSettings& settings);
 BuiltProblem buildMarmSingleStance1g(const ProblemSettings& settings);
 std::vector<ReportRow> reportMarmSingleStance1g(const ocp::TrajectoryFile& file);
+BuiltProblem buildMarmSingleStance0g(const ProblemSettings& settings);
+std::vector<ReportRow> reportMarmSingleStance0g(const ocp::TrajectoryFile& file);
+BuiltProblem buildMarmDoubleStanceNoTile(const ProblemSettings& settings);
+std::vector<ReportRow> reportMarmDoubleStanceNoTile(const ocp::TrajectoryFile& file);
+BuiltProblem buildMarmDoubleStanceTile(const ProblemSettings& settings);
+std::vector<ReportRow> reportMarmDoubleStanceTile(const ocp::TrajectoryFile& file);
 
 /// The minimum-time double integrator with the final time bounded above by `max_final_time`
 /// (shared by min-time-double-integrator and min-time-infeasible).

@@ -8,7 +8,7 @@
 namespace marmot::problems {
 
 ocp::Solution withContactDynamics(const ocp::Solution& solution, const Model& model, const std::string& q_variable,
-                                  const std::vector<ContactSpec>& contacts) {
+                                  const std::vector<ContactSpec>& contacts, const MotionVariables& motion) {
   const std::string who = "withContactDynamics: ";
   const std::vector<VecX<double>>& q = solution[q_variable];
   const std::size_t nodes = solution.times.size();
@@ -37,8 +37,23 @@ ocp::Solution withContactDynamics(const ocp::Solution& solution, const Model& mo
   const int N = static_cast<int>(nodes) - 1;
   const auto& t = solution.times;
   std::vector<VecX<double>> v(nodes, VecX<double>::Zero(model.nv)), a = v, tau = v;
-  for (int k = 1; k < N; ++k) v[k] = difference(model, q[k - 1], q[k + 1]) / (t[k + 1] - t[k - 1]);
-  for (int k = 1; k < N; ++k) a[k] = (v[k + 1] - v[k - 1]) / (t[k + 1] - t[k - 1]);
+  auto given = [&](const std::string& name, std::vector<VecX<double>>& into) {
+    if (name.empty()) return false;
+    const auto& values = solution[name];
+    if (values.size() != nodes)
+      throw std::invalid_argument(who + "'" + name + "' must have a value on each of the " + std::to_string(nodes) +
+                                  " nodes (a state)");
+    for (const VecX<double>& x : values)
+      if (x.size() != model.nv)
+        throw std::invalid_argument(who + "'" + name + "' must be of size nv = " + std::to_string(model.nv));
+    into = values;
+    return true;
+  };
+  const bool has_v = given(motion.velocity, v), has_a = given(motion.acceleration, a);
+  if (!has_v)
+    for (int k = 1; k < N; ++k) v[k] = difference(model, q[k - 1], q[k + 1]) / (t[k + 1] - t[k - 1]);
+  if (!has_a)
+    for (int k = 1; k < N; ++k) a[k] = (v[k + 1] - v[k - 1]) / (t[k + 1] - t[k - 1]);
   std::vector<std::vector<VecX<double>>> f(contacts.size(), std::vector<VecX<double>>(nodes));
   Data<double> data(model);
   for (int k = 0; k <= N; ++k) {
@@ -58,8 +73,8 @@ ocp::Solution withContactDynamics(const ocp::Solution& solution, const Model& mo
     out.component_names.push_back(std::move(components));
     out.values.push_back(std::move(values));
   };
-  add("v", model.v_names, v);
-  add("a", model.v_names, a);
+  if (!has_v) add("v", model.v_names, v);
+  if (!has_a) add("a", model.v_names, a);
   add("tau", model.v_names, tau);
   for (std::size_t c = 0; c < contacts.size(); ++c)
     add("f_" + contacts[c].frame, {"fx", "fy", "fz", "mx", "my", "mz"}, f[c]);

@@ -23,8 +23,9 @@ BuiltProblem ProblemSpec::build(const ProblemSettings& settings) const {
   if (s.nodes == 0) s.nodes = default_nodes;
   if (s.integrator.empty()) s.integrator = default_integrator;
   if (default_integrator == "none" && s.integrator != "none")
-    throw std::invalid_argument("problem '" + name + "' is quasi-static (no dynamics to integrate): integrator '" +
-                                s.integrator + "' does not apply (use none or leave it out)");
+    throw std::invalid_argument("problem '" + name + "' has no dynamics to integrate (quasi-static, or discrete "
+                                "dynamics of its own): integrator '" + s.integrator +
+                                "' does not apply (use none or leave it out)");
   BuiltProblem built = builder(s);
   built.integrator = s.integrator;
   return built;
@@ -60,6 +61,17 @@ const std::vector<ProblemSpec>& problemSpecs() {
        "MARM single stance under 1 g, quasi-static (paper II-B): limb 2 swings between sockets 1.5 m from the stance "
        "socket, limb 3 carries the tile; torque, SIROM, self-collision and tilt limits",
        30, detail::buildMarmSingleStance1g, "none", detail::reportMarmSingleStance1g},
+      {"marm-single-stance-0g",
+       "MARM single stance without gravity, dynamic (q, v, a, wrench; discrete dynamics), the same transport in 6 s; "
+       "minimum effort, reported against a 20 N m joint torque budget",
+       30, detail::buildMarmSingleStance0g, "none", detail::reportMarmSingleStance0g},
+      {"marm-double-stance",
+       "MARM double stance under 1 g, quasi-static: limbs 1 and 3 latched, limb 2 moves to the next socket 1.5 m "
+       "away; torque, SIROM, self-collision and tilt limits",
+       30, detail::buildMarmDoubleStanceNoTile, "none", detail::reportMarmDoubleStanceNoTile},
+      {"marm-double-stance-tile",
+       "marm-double-stance with limb 2 carrying the tile from its slot to the next one",
+       30, detail::buildMarmDoubleStanceTile, "none", detail::reportMarmDoubleStanceTile},
   };
   return specs;
 }

@@ -24,9 +24,13 @@ TrajectoryReport reportTrajectory(const ocp::TrajectoryFile& file) {
   for (const ProblemSpec& spec : problemSpecs())
     if (spec.name == file.metadata.problem && spec.report) out.rows = spec.report(file);
   const ocp::Solution& s = file.solution;
+  // A problem's own "range of X" rows (with the joint limits, say) replace the generic ones of X.
+  auto covered = [&](const std::string& group) {
+    return std::any_of(out.rows.begin(), out.rows.end(), [&](const ReportRow& r) { return r.group == group; });
+  };
   for (std::size_t v = 0; v < s.variable_names.size(); ++v) {
     const auto& values = s.values[v];
-    if (values.empty()) continue;
+    if (values.empty() || covered("range of " + s.variable_names[v])) continue;
     for (std::size_t c = 0; c < s.component_names[v].size(); ++c) {
       double lo = values.front()[c], hi = lo;
       for (const VecX<double>& x : values) lo = std::min(lo, x[c]), hi = std::max(hi, x[c]);

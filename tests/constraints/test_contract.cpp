@@ -235,7 +235,18 @@ TEST(FrameTerms, TargetTiltAndHeightByHand) {
   EXPECT_LT(eval(FrameTarget(model, StateLayout::Configuration, "tip", at_tip, TargetMode::Pose)).cwiseAbs().maxCoeff(), 1e-15);
   const VecX<double> e = eval(FrameTarget(model, StateLayout::Configuration, "tip", SE3<double>::Identity(), TargetMode::Pose));
   EXPECT_NEAR(e[0], -std::sin(th), 1e-15);
-  EXPECT_NEAR(e[4], std::sin(th), 1e-15);  // sin(theta) about y
+  EXPECT_NEAR(e[4], 2 * std::tan(th / 2), 1e-15);  // 2 tan(theta / 2) about y
+  // The approach axis: the tip's z axis is (sin th, 0, cos th) in the target frame.
+  const VecX<double> ax = eval(FrameTarget(model, StateLayout::Configuration, "tip", SE3<double>::Identity(), TargetMode::Axis));
+  EXPECT_NEAR(ax[0], 2 * std::tan(th / 2), 1e-15);
+  EXPECT_NEAR(ax[1], 0.0, 1e-15);
+  // A frame turned by nearly pi from its target is far from it: 2 tan(theta / 2), about 400 at
+  // pi - 0.005 (sin(theta) alone would give 0.005, nearly exact).
+  const SE3<double> flipped(at_tip.R * axisAngle<double>(Eigen::Vector3d::UnitX(), M_PI - 0.005), at_tip.p);
+  for (TargetMode mode : {TargetMode::Pose, TargetMode::Axis, TargetMode::PositionAxis, TargetMode::Orientation})
+    EXPECT_NEAR(eval(FrameTarget(model, StateLayout::Configuration, "tip", flipped, mode)).norm(),
+                2 * std::tan((M_PI - 0.005) / 2), 1e-6)
+        << static_cast<int>(mode);
   EXPECT_THROW(FrameTarget(model, StateLayout::Configuration, "no_such_frame", at_tip, TargetMode::Pose), std::out_of_range);
   EXPECT_THROW(FrameTilt::lowerBounds(4.0), std::invalid_argument);
 }

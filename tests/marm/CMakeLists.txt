@@ -21,3 +21,4 @@ if(TARGET marmot)
 endif()
 
 marmot_add_test(test_marm_single_stance SOURCES test_single_stance.cpp LIBS marmot::problems marmot::executor)
+marmot_add_test(test_marm_scenarios SOURCES test_marm_scenarios.cpp LIBS marmot::problems)

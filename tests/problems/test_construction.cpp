@@ -38,7 +38,8 @@ VecX<double> rhsFromEulerDefect(const Transcription& nlp, Transcription::Point& 
 
 TEST(ProblemRegistry, ListsEveryProblemOnceAndRefusesUnknownNames) {
   const std::vector<std::string> expected = {"double-integrator", "min-time-double-integrator", "cart-pole", "goddard",
-                                             "min-time-infeasible", "marm-single-stance-1g"};
+                                             "min-time-infeasible", "marm-single-stance-1g", "marm-single-stance-0g",
+                                             "marm-double-stance", "marm-double-stance-tile"};
   EXPECT_EQ(problemNames(), expected);
   for (const ProblemSpec& s : problemSpecs()) {
     EXPECT_FALSE(s.description.empty()) << s.name;
@@ -56,15 +57,15 @@ TEST(ProblemRegistry, ListsEveryProblemOnceAndRefusesUnknownNames) {
 TEST(ProblemRegistry, BuildsWithEveryIntegratorItAcceptsAndNamesTheOthers) {
   for (const ProblemSpec& spec : problemSpecs()) {
     if (spec.default_integrator == "none") {
-      // Quasi-static: no dynamics, every integrator name is refused (naming it), "none" and the
-      // default build. The build itself is tested with the scenario (tests/marm).
+      // Quasi-static or discrete dynamics: every integrator name is refused (naming it) before
+      // anything is built; "none" and the default build (tested with the scenarios, tests/marm).
       for (const std::string& integrator : integratorNames()) {
         try {
           spec.build({10, integrator});
           ADD_FAILURE() << spec.name << " accepted integrator " << integrator;
         } catch (const std::invalid_argument& e) {
           EXPECT_NE(std::string(e.what()).find(integrator), std::string::npos) << e.what();
-          EXPECT_NE(std::string(e.what()).find("quasi-static"), std::string::npos) << e.what();
+          EXPECT_NE(std::string(e.what()).find("no dynamics to integrate"), std::string::npos) << e.what();
         }
       }
       continue;

@@ -12,7 +12,9 @@
 #include "marmot/problems/contact_trajectory.hpp"
 #include "marmot/problems/marm/marm_scenarios.hpp"
 #include "marmot/problems/marm/marm_urdf.hpp"
+#include "marmot/problems/marm/double_stance.hpp"
 #include "marmot/problems/marm/single_stance.hpp"
+#include "marmot/problems/marm/single_stance_0g.hpp"
 
 namespace marmot::marm {
 
@@ -27,21 +29,16 @@ MarmParameters singleStanceParameters() {
 
 namespace marmot::problems::detail {
 
-BuiltProblem buildMarmSingleStance1g(const ProblemSettings& settings) {
-  checkNodes("marm-single-stance-1g", settings.nodes, 4);
-  marm::SingleStanceSettings s;
-  s.nodes = settings.nodes;
-  const marm::SingleStanceProblem ss = marm::buildSingleStance(marm::singleStanceParameters(), s);
-  BuiltProblem b;
-  b.problem = ss.problem;
-  b.urdf = ss.urdf;
-  const auto model = ss.model;
-  const Vec3<double> s2 = ss.s2;
-  const double start_ratio = ss.start.effort_ratio;
-  b.outputs = [model, s2, start_ratio](const ocp::Solution& sol) {
-    const auto& q = sol["q"];
+namespace {
+
+/// The outputs every MARM scenario gives: the swing TCP's distance from its goal socket at the
+/// last node, the largest |tau_j| / effort_j of the "joint_torque" term, and the effort ratio of the
+/// least-effort start posture.
+std::function<Outputs(const ocp::Solution&)> marmOutputs(std::shared_ptr<const Model> model, Vec3<double> goal,
+                                                         double start_ratio) {
+  return [model, goal, start_ratio](const ocp::Solution& sol) {
     Data<double> data(*model);
-    forwardKinematics<double>(*model, data, q.back());
+    forwardKinematics<double>(*model, data, sol["q"].back());
     const Vec3<double> tcp = framePlacement<double>(*model, data, model->frameIndex(marm::marmTcpFrame(2))).p;
     double max_torque_ratio = 0.0;
     for (const ocp::TermReport& t : sol.terms)
@@ -50,23 +47,104 @@ BuiltProblem buildMarmSingleStance1g(const ProblemSettings& settings) {
           for (int j = 0; j < tau.size(); ++j)
             if (std::isfinite(model->effort_limit[j]))
               max_torque_ratio = std::max(max_torque_ratio, std::abs(tau[j]) / model->effort_limit[j]);
-    return Outputs{{"swing_goal_error", (tcp - s2).norm()},
+    return Outputs{{"swing_goal_error", (tcp - goal).norm()},
                    {"max_torque_ratio", max_torque_ratio},
                    {"start_posture_effort_ratio", start_ratio}};
   };
-  b.trajectory = [model](const ocp::Solution& sol) {
-    return withContactDynamics(sol, *model, "q", {{marm::marmTcpFrame(1), "w"}});
+}
+
+std::vector<std::pair<std::string, std::string>> marmUnits(const std::vector<std::string>& wrenches) {
+  std::vector<std::pair<std::string, std::string>> units = {
+      {"q", "m, quaternion, rad"}, {"v", "m/s, rad/s"},         {"a", "m/s^2, rad/s^2"},
+      {"tau", "N, N m"},           {"swing_goal_error", "m"},   {"max_torque_ratio", "1"},
+      {"start_posture_effort_ratio", "1"}};
+  for (const std::string& w : wrenches) units.emplace_back(w, "N, N m");
+  return units;
+}
+
+/// A MARM scenario's BuiltProblem: its outputs, units, and the trajectory with the inverse
+/// dynamics at `contacts` (v and a from the solution when `motion` names them).
+BuiltProblem marmBuilt(std::shared_ptr<ocp::Problem> problem, std::string urdf, std::shared_ptr<const Model> model,
+                       const Vec3<double>& goal, double start_ratio, std::vector<ContactSpec> contacts,
+                       MotionVariables motion = {}) {
+  BuiltProblem b;
+  b.problem = std::move(problem);
+  b.urdf = std::move(urdf);
+  b.outputs = marmOutputs(model, goal, start_ratio);
+  std::vector<std::string> wrenches;
+  for (const ContactSpec& c : contacts) wrenches.insert(wrenches.end(), {c.variable, "f_" + c.frame});
+  b.units = marmUnits(wrenches);
+  b.trajectory = [model, contacts, motion](const ocp::Solution& sol) {
+    return withContactDynamics(sol, *model, "q", contacts, motion);
   };
-  b.units = {{"q", "m, quaternion, rad"}, {"w", "N, N m"},          {"v", "m/s, rad/s"},   {"a", "m/s^2, rad/s^2"},
-             {"tau", "N, N m"},            {"f_arm_1_TCP", "N, N m"}, {"swing_goal_error", "m"},
-             {"max_torque_ratio", "1"},    {"start_posture_effort_ratio", "1"}};
   return b;
+}
+
+marm::DoubleStanceSettings doubleStanceSettings(int nodes, bool tile) {
+  marm::DoubleStanceSettings s;
+  s.nodes = nodes;
+  s.tile = tile;
+  return s;
+}
+
+BuiltProblem buildMarmDoubleStance(const std::string& name, const ProblemSettings& settings, bool tile) {
+  checkNodes(name, settings.nodes, 4);
+  const marm::DoubleStanceProblem ds = marm::buildDoubleStance(marm::singleStanceParameters(),
+                                                               doubleStanceSettings(settings.nodes, tile));
+  return marmBuilt(ds.problem, ds.setup.urdf, ds.setup.model, ds.setup.goal,
+                   std::max(ds.start.effort_ratio, ds.goal.effort_ratio),
+                   {{marm::marmTcpFrame(1), "w1"}, {marm::marmTcpFrame(3), "w3"}});
+}
+
+std::vector<ReportRow> reportMarmDoubleStance(const ocp::TrajectoryFile& file, bool tile) {
+  const marm::DoubleStanceSettings s =
+      doubleStanceSettings(static_cast<int>(file.solution.times.size()) - 1, tile);
+  return marm::doubleStanceReport(marm::doubleStanceSetup(marm::singleStanceParameters(), s), s, file.solution);
+}
+
+}  // namespace
+
+BuiltProblem buildMarmSingleStance1g(const ProblemSettings& settings) {
+  checkNodes("marm-single-stance-1g", settings.nodes, 4);
+  marm::SingleStanceSettings s;
+  s.nodes = settings.nodes;
+  const marm::SingleStanceProblem ss = marm::buildSingleStance(marm::singleStanceParameters(), s);
+  return marmBuilt(ss.problem, ss.urdf, ss.model, ss.s2, ss.start.effort_ratio, {{marm::marmTcpFrame(1), "w"}});
 }
 
 std::vector<ReportRow> reportMarmSingleStance1g(const ocp::TrajectoryFile& file) {
   marm::SingleStanceSettings s;
   s.nodes = static_cast<int>(file.solution.times.size()) - 1;
   return marm::singleStanceReport(marm::singleStanceSetup(marm::singleStanceParameters(), s), s, file.solution);
+}
+
+BuiltProblem buildMarmSingleStance0g(const ProblemSettings& settings) {
+  checkNodes("marm-single-stance-0g", settings.nodes, 4);
+  marm::ZeroGravitySettings z;
+  z.nodes = settings.nodes;
+  const marm::ZeroGravityProblem zg = marm::buildSingleStanceZeroGravity(marm::singleStanceParameters(), z);
+  return marmBuilt(zg.problem, zg.setup.urdf, zg.setup.model, zg.setup.s2, zg.start.effort_ratio,
+                   {{marm::marmTcpFrame(1), "w"}}, {"v", "a"});
+}
+
+std::vector<ReportRow> reportMarmSingleStance0g(const ocp::TrajectoryFile& file) {
+  marm::ZeroGravitySettings z;
+  z.nodes = static_cast<int>(file.solution.times.size()) - 1;
+  return marm::zeroGravityReport(
+      marm::singleStanceSetup(marm::singleStanceParameters(), marm::zeroGravityStanceSettings(z)), z, file.solution);
+}
+
+BuiltProblem buildMarmDoubleStanceNoTile(const ProblemSettings& settings) {
+  return buildMarmDoubleStance("marm-double-stance", settings, false);
+}
+BuiltProblem buildMarmDoubleStanceTile(const ProblemSettings& settings) {
+  return buildMarmDoubleStance("marm-double-stance-tile", settings, true);
+}
+std::vector<ReportRow> reportMarmDoubleStanceNoTile(const ocp::TrajectoryFile& file) {
+  return reportMarmDoubleStance(file, false);
+}
+std::vector<ReportRow> reportMarmDoubleStanceTile(const ocp::TrajectoryFile& file) {
+  return reportMarmDoubleStance(file, true);
 }
 
 }  // namespace marmot::problems::detail

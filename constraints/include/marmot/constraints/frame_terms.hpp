@@ -10,10 +10,13 @@
 //   FrameLevel      the world x and y components of the frame's z axis (zero when level): the
 //                   same tilt as a least-squares cost.
 //
-// Orientation errors use e = vee(R_err - R_err^T) / 2 with R_err = R*^T R_f, i.e. sin(theta) times
-// the rotation axis in the target frame: smooth, zero exactly at the target (for theta < pi/2).
-// Axis errors are the x and y components, in the target frame, of the frame's z axis: zero when
-// it is aligned with the target's z axis (the SIROM approach axis perpendicular to the socket).
+// Orientation errors use e = vee(R_err - R_err^T) / (1 + cos theta) with R_err = R*^T R_f, i.e.
+// 2 tan(theta / 2) times the rotation axis in the target frame. Axis errors are the x and y
+// components, in the target frame, of the frame's z axis, times 2 / (1 + z_z): 2 tan(theta / 2)
+// along the tilt direction, theta the angle between the two z axes (the SIROM approach axis
+// pointing into the socket). Both are smooth, equal to the first order to sin(theta) near the
+// target, and zero ONLY there: sin(theta) alone also vanishes for a frame turned by pi (an
+// approach axis pointing out of the socket), which let solvers end on flipped wrists.
 
 #include <string>
 

@@ -24,6 +24,10 @@ struct SiromLimits {
   double radial = 5000.0;       ///< N (paper)
   double axial_torque = 420.0;  ///< N m (paper)
   double bending = 150.0;       ///< N m (paper)
+  /// Every limit times `factor` (e.g. 0.97 keeps 3 % for loads the limits must also cover).
+  SiromLimits scaled(double factor) const {
+    return {compression * factor, tension * factor, radial * factor, axial_torque * factor, bending * factor};
+  }
 };
 
 class SiromWrenchLimit final : public ocp::TermFunction {

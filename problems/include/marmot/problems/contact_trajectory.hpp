@@ -12,7 +12,8 @@
 //        correction, and with one contact the wrench is unique;
 //   tau  RNEA(q, v, a) - sum_c J_c^T f_c: the actuated torques; the free-flyer rows vanish.
 // The additions are Derived variables "v", "a", "tau" (component names model.v_names) and
-// "f_<frame>" (fx, fy, fz, mx, my, mz).
+// "f_<frame>" (fx, fy, fz, mx, my, mz). A dynamic problem whose decision variables are v and a
+// (named in `motion`) keeps them: only tau and the wrenches are added.
 
 #include <string>
 #include <vector>
@@ -27,10 +28,15 @@ struct ContactSpec {
   std::string variable;  ///< the solution's wrench variable at that frame (size 6), or empty
 };
 
+/// The solution's own velocity and acceleration variables (size nv on every node), if it has them.
+struct MotionVariables {
+  std::string velocity, acceleration;
+};
+
 /// Throws std::invalid_argument naming what is missing (no variable `q_variable` of size nq on
 /// every node, a wrench variable that is absent or not of size 6) and std::out_of_range for an
 /// unknown frame.
 ocp::Solution withContactDynamics(const ocp::Solution& solution, const Model& model, const std::string& q_variable,
-                                  const std::vector<ContactSpec>& contacts);
+                                  const std::vector<ContactSpec>& contacts, const MotionVariables& motion = {});
 
 }  // namespace marmot::problems

@@ -32,7 +32,8 @@ struct TrajectoryReport {
 };
 
 /// The report of `file` (read with ocp::readTrajectory): the problem's own rows when the sidecar
-/// names a problem of the registry that has a report, then the range of every variable component.
+/// names a problem of the registry that has a report, then the range of every variable component
+/// (except the variables X whose ranges the problem's rows give already, in a group "range of X").
 TrajectoryReport reportTrajectory(const ocp::TrajectoryFile& file);
 
 }  // namespace marmot::problems

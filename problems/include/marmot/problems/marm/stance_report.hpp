@@ -1,0 +1,46 @@
+#pragma once
+// The paper's figures of a MARM stance trajectory (single or double stance, 1 g or 0 g), from a
+// trajectory with the Derived tau and f_<stance frame> of problems::withContactDynamics: per joint
+// max |tau| against its effort (and against a torque budget when one is given: 20 N m in zero
+// gravity), the free-flyer balance residual, SIROM axial/radial force, axial torque and bending
+// moment maxima at each stance interface, the smallest self-collision distance, the largest base
+// tilt, the swing TCP errors at the start and goal sockets, the swing clearance, each joint's
+// range of motion (group "range of q", with the joint limits).
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "marmot/constraints/collision_model.hpp"
+#include "marmot/constraints/sirom_wrench.hpp"
+#include "marmot/ocp/solution.hpp"
+#include "marmot/problems/trajectory_report.hpp"
+
+namespace marmot::marm {
+
+struct StanceReportSpec {
+  std::shared_ptr<const Model> model;
+  std::shared_ptr<const constraints::CollisionModel> collision;
+  std::vector<std::string> stance_frames;  ///< latched TCPs (their wrenches are f_<frame>)
+  std::string swing_frame;
+  Vec3<double> start_socket, goal_socket;
+  double collision_margin = 0.02;  ///< m
+  double max_tilt = 0;             ///< rad
+  double clearance = 0.1;          ///< m, least swing TCP height on the middle half of the nodes
+  /// A limit on every actuated |tau| besides the URDF efforts (NaN: none).
+  double torque_budget = std::nan("");
+  constraints::SiromLimits sirom;
+};
+
+/// The spec of a scenario whose swing limb is limb 2 (arm_2_TCP).
+StanceReportSpec limb2SwingReport(std::shared_ptr<const Model> model,
+                                  std::shared_ptr<const constraints::CollisionModel> collision,
+                                  std::vector<std::string> stance_frames, const Vec3<double>& start_socket,
+                                  const Vec3<double>& goal_socket, double collision_margin, double max_tilt,
+                                  double clearance);
+
+/// Throws std::out_of_range when the trajectory lacks q, tau or a stance wrench.
+std::vector<problems::ReportRow> stanceReport(const StanceReportSpec& spec, const ocp::Solution& trajectory);
+
+}  // namespace marmot::marm
