@@ -124,7 +124,15 @@ int main(int argc, char** argv) {
                  "|---|---|---|---|---|---|---|---|\n";
     for (const std::string& scenario : scenarios) {
       const auto& spec = marmot::problems::findProblem(scenario);
-      const auto b = spec.build({settings.nodes, ""});
+      std::optional<marmot::problems::BuiltProblem> built_scenario;
+      try {
+        built_scenario = spec.build({settings.nodes, ""});
+      } catch (const std::exception& e) {
+        std::cout << "| " << scenario << " | " << settings.nodes << " | (all) | not built: " << e.what() << " | | | | |"
+                  << std::endl;
+        continue;
+      }
+      const auto& b = *built_scenario;
       for (const std::string& name : solvers) {
         marmot::solvers::Options options;
         options.verbosity = verbose ? 1 : 0;

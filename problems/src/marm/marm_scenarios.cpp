@@ -1,7 +1,7 @@
 // The MARM scenarios of the problem registry (marmot solve marm-...).
 //
 // Link lengths: with the prototype's default thigh 0.464 m and shin 0.456 m, no start posture of
-// the single stance meets the effort limits (the least-effort posture needs 1.17 x the URDF
+// the single stance meets the effort limits (the least-effort posture needs 1.21 x the URDF
 // efforts, at the tile limb's hip pitch: docs/marm-codesign.md has the sweep). The scenarios use
 // the co-designed lengths below, found by solving that posture problem over a grid of lengths:
 // the limits are never loosened, the robot is changed.
