@@ -6,7 +6,17 @@
 namespace marmot::solvers::detail {
 
 BoundActiveSet::BoundActiveSet(const ocp::Transcription& nlp)
-    : nlp_(nlp), locked_(nlp.blocks().size()), changed_(nlp.blocks().size(), 0), owned_(nlp.blocks().size()) {}
+    : nlp_(nlp), locked_(nlp.blocks().size()), changed_(nlp.blocks().size(), 0), owned_(nlp.blocks().size()) {
+  for (std::size_t i = 0; i < nlp.blocks().size(); ++i)
+    for (int c = 0; c < nlp.blocks()[i].nx; ++c)
+      if (fixed(static_cast<int>(i), c)) locked_[i].push_back(nlp.blocks()[i].linear[c]), changed_[i] = 1;
+  for (auto& l : locked_) std::sort(l.begin(), l.end());
+}
+
+bool BoundActiveSet::fixed(int block, int c) const {
+  const auto& b = nlp_.blocks()[block];
+  return b.linear[c] >= 0 && b.lower[c] == b.upper[c];
+}
 
 int BoundActiveSet::side(const ocp::Transcription::Point& x, int block, int c) const {
   const auto& b = nlp_.blocks()[block];
@@ -28,7 +38,8 @@ bool BoundActiveSet::update(const ocp::Transcription::Point& x, const VecX<doubl
       const double gj = g[b.tangent_offset + j];
       const int s = side(x, static_cast<int>(i), c);
       // Outward: at the lower bound the descent direction -g points down (g > 0), at the upper up.
-      if ((s < 0 && gj > 0.0) || (s > 0 && gj < 0.0)) locked.push_back(j);
+      // A coordinate with lower == upper stays locked.
+      if (fixed(static_cast<int>(i), c) || (s < 0 && gj > 0.0) || (s > 0 && gj < 0.0)) locked.push_back(j);
     }
     std::sort(locked.begin(), locked.end());
     if (locked != locked_[i]) {
@@ -49,6 +60,10 @@ double BoundActiveSet::stationarity(const ocp::Transcription::Point& x, const Ve
       if (j < 0) continue;
       const double gj = g[b.tangent_offset + j];
       const int s = side(x, static_cast<int>(i), c);
+      if (fixed(static_cast<int>(i), c)) {
+        projected[b.tangent_offset + j] = 0.0;  // held: any gradient is balanced by its bound
+        continue;
+      }
       if (s < 0) projected[b.tangent_offset + j] = std::max(0.0, -gj);
       if (s > 0) projected[b.tangent_offset + j] = std::max(0.0, gj);
     }

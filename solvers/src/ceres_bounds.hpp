@@ -35,6 +35,8 @@ class BoundActiveSet {
  private:
   /// -1 at the lower bound, +1 at the upper bound, 0 otherwise, for tangent coordinate j of block i.
   int side(const ocp::Transcription::Point& x, int block, int coordinate) const;
+  /// Ambient coordinate c of block i is linear with lower == upper: always locked.
+  bool fixed(int block, int coordinate) const;
 
   const ocp::Transcription& nlp_;
   std::vector<std::vector<int>> locked_;  ///< per block: locked tangent indices (sorted)

@@ -105,8 +105,14 @@ struct CeresModel {
       }
       if (!used[i]) continue;
       problem->AddParameterBlock(x[i].data(), b.nx, manifolds[i] ? const_cast<StateSpaceManifold*>(manifolds[i]) : nullptr);
+      // Ceres refuses lower == upper ("infeasible bound"): such a coordinate is set to its value and
+      // held there by BoundActiveSet (always locked), without Ceres bounds.
       for (int c = 0; c < b.nx; ++c) {
         if (b.linear[c] < 0) continue;
+        if (b.lower[c] == b.upper[c]) {
+          x[i][c] = b.lower[c];
+          continue;
+        }
         if (std::isfinite(b.lower[c])) problem->SetParameterLowerBound(x[i].data(), c, b.lower[c]);
         if (std::isfinite(b.upper[c])) problem->SetParameterUpperBound(x[i].data(), c, b.upper[c]);
       }
@@ -180,6 +186,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   detail::EvaluationCounts counts;
   CeresModel model(nlp, x, multipliers, settings_.cost_epsilon, errors, counts);
   detail::BoundActiveSet active_bounds(nlp);
+  active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);  // coordinates with lower == upper
 
   double violation = nlp.maxViolation(x);
   if (settings_.estimate_initial_multipliers && m > 0 && violation <= std::max(1e-3, 100 * tol))

@@ -65,6 +65,27 @@ TEST(CeresOcp, DoubleIntegratorMinimumEffortIsTwelve) {
             << " outer iterations, " << r.time_s << " s; " << r.message << "\n";
 }
 
+// Bounds with lower == upper fix a coordinate (Ceres itself refuses them as "infeasible"): the
+// rest-to-rest problem with both end states given as such bounds instead of equality terms, and
+// the guess off them, still reaches the optimum with the ends held exactly.
+TEST(CeresOcp, EqualBoundsHoldTheirCoordinatesExactly) {
+  Problem p(20);
+  auto x = p.addState("x", 2, {"pos", "vel"});
+  auto u = p.addInput("u", 1);
+  p.setTimeStep(1.0 / 20);
+  p.setDynamics(x, u, doubleIntegrator(), std::make_shared<RungeKutta4>());
+  p.setInitialGuess(x, NodeSet::all(), Eigen::Vector2d(0.5, 0.3));
+  p.setBounds(x, NodeSet::initial(), Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0));
+  p.setBounds(x, NodeSet::final(), Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 0));
+  p.addResidual("effort", NodeSet::inputs(), {u},
+                makeTerm(1, [](const auto& in, auto r) { r[0] = in[0][0] * std::sqrt(1.0 / 20); }));
+  const Result r = makeCeresSolver()->solve(p, Options{});
+  ASSERT_EQ(r.status, Status::Converged) << r.message;
+  EXPECT_NEAR(r.cost, 12.0 * 400.0 / 399.0, 1e-3);  // the discrete optimum 12 N^2 / (N^2 - 1)
+  EXPECT_EQ(r.solution["x"].front(), Eigen::Vector2d(0, 0));
+  EXPECT_EQ(r.solution["x"].back(), Eigen::Vector2d(1, 0));
+}
+
 TEST(CeresOcp, DoubleIntegratorMinimumTimeIsTwo) {
   const Problem p = minimumTime(50, 3.0, 0.5, 10.0);
   std::ostringstream log;
