@@ -64,7 +64,7 @@ const std::vector<ProblemSpec>& problemSpecs() {
       {"marm-single-stance-0g",
        "MARM single stance without gravity, dynamic (q, v, a, wrench; discrete dynamics), the same transport in 6 s; "
        "minimum effort, reported against a 20 N m joint torque budget",
-       30, detail::buildMarmSingleStance0g, "none", detail::reportMarmSingleStance0g},
+       6, detail::buildMarmSingleStance0g, "none", detail::reportMarmSingleStance0g},
       {"marm-double-stance",
        "MARM double stance under 1 g, quasi-static: limbs 1 and 3 latched, limb 2 moves to the next socket 1.5 m "
        "away; torque, SIROM, self-collision and tilt limits",

@@ -24,7 +24,7 @@
 namespace marmot::marm {
 
 struct ZeroGravitySettings {
-  int nodes = 30;                 ///< intervals N
+  int nodes = 6;                  ///< intervals N (Ipopt converges slowly beyond: docs/formats.md)
   double duration = 6.0;          ///< s
   double torque_budget = 20.0;    ///< N m on every actuated joint (report; constraint if enforce_budget)
   bool enforce_budget = false;
