@@ -2,7 +2,8 @@
 // status, cost, violation, iterations and time, and (with --terms) each term's worst violation.
 //   bench_marm [--nodes N] [--solvers ceres,ipopt] [--no-collision] [--verbose] [--terms]
 //              [--thigh L --shin L] [--effort-scale S] [--max-time S] [--codesign l1,l2,...]
-//              [--double-codesign l1,l2,...] [--scenarios name1,name2,...]
+//              [--double-codesign l1,l2,...] [--scenarios name1,name2,...] [--double-solve]
+// --double-solve solves the double stance for the robot of --thigh/--shin with each solver.
 // --scenarios solves registry problems (marmot solve's names) with each solver, in one run.
 #include <cstring>
 #include <iomanip>
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
   double max_time = 600;
   std::vector<double> continuation;
   std::vector<std::string> codesign, double_codesign, scenarios;
-  bool two_phase = false;
+  bool two_phase = false, double_solve = false;
   auto parameters = marmot::marm::singleStanceParameters();  // the registry's robot (co-designed links)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
     else if (a == "--max-time") max_time = std::stod(value());
     else if (a == "--effort-scale") settings.effort_scale = std::stod(value());
     else if (a == "--two-phase") two_phase = true;
+    else if (a == "--double-solve") double_solve = true;
     else if (a == "--codesign") codesign = marmot::bench::splitCommaList(value());
     else if (a == "--double-codesign") double_codesign = marmot::bench::splitCommaList(value());
     else if (a == "--scenarios") scenarios = marmot::bench::splitCommaList(value());
@@ -117,6 +119,27 @@ int main(int argc, char** argv) {
             std::cout << "none found | " << e.what() << " |" << std::endl;
           }
         }
+    return 0;
+  }
+  if (double_solve) {
+    // The double stance for the robot of --thigh/--shin (the registry's cannot be built).
+    marmot::marm::DoubleStanceSettings ds;
+    ds.nodes = settings.nodes;
+    ds.posture_starts = settings.posture_starts;
+    const auto b = marmot::marm::buildDoubleStance(parameters, ds);
+    std::cout << "postures: start " << b.start.effort_ratio << ", goal " << b.goal.effort_ratio << "\n"
+              << "| scenario | thigh | shin | N | solver | status | cost | max violation | iterations | time (s) |\n"
+                 "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const std::string& name : solvers) {
+      marmot::solvers::Options options;
+      options.verbosity = verbose ? 1 : 0;
+      options.max_time_s = max_time;
+      const auto r = marmot::solvers::makeSolver(name)->solve(*b.problem, options);
+      std::cout << "| marm-double-stance | " << parameters.thigh_length << " | " << parameters.shin_length << " | "
+                << ds.nodes << " | " << r.solver << " | " << marmot::solvers::toString(r.status) << " | " << r.cost
+                << " | " << r.max_violation << " | " << r.iterations << " | " << r.time_s << " |" << std::endl;
+      if (terms) printTerms(r.solution);
+    }
     return 0;
   }
   if (!scenarios.empty()) {
