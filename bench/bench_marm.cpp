@@ -38,6 +38,19 @@ void printTerms(const marmot::ocp::Solution& s) {
   }
 }
 
+/// Solves `problem` with `solver` (the bench's options) and prints one table row:
+/// "| <prefix> | solver | status | cost | max violation | iterations | time (s) |".
+marmot::solvers::Result solveRow(const std::string& prefix, const std::string& solver,
+                                 const marmot::ocp::Problem& problem, bool verbose, double max_time) {
+  marmot::solvers::Options options;
+  options.verbosity = verbose ? 1 : 0;
+  options.max_time_s = max_time;
+  const auto r = marmot::solvers::makeSolver(solver)->solve(problem, options);
+  std::cout << "| " << prefix << " | " << r.solver << " | " << marmot::solvers::toString(r.status) << " | " << r.cost
+            << " | " << r.max_violation << " | " << r.iterations << " | " << r.time_s << " |" << std::endl;
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,14 +143,10 @@ int main(int argc, char** argv) {
     std::cout << "postures: start " << b.start.effort_ratio << ", goal " << b.goal.effort_ratio << "\n"
               << "| scenario | thigh | shin | N | solver | status | cost | max violation | iterations | time (s) |\n"
                  "|---|---|---|---|---|---|---|---|---|---|\n";
+    std::ostringstream prefix;
+    prefix << "marm-double-stance | " << parameters.thigh_length << " | " << parameters.shin_length << " | " << ds.nodes;
     for (const std::string& name : solvers) {
-      marmot::solvers::Options options;
-      options.verbosity = verbose ? 1 : 0;
-      options.max_time_s = max_time;
-      const auto r = marmot::solvers::makeSolver(name)->solve(*b.problem, options);
-      std::cout << "| marm-double-stance | " << parameters.thigh_length << " | " << parameters.shin_length << " | "
-                << ds.nodes << " | " << r.solver << " | " << marmot::solvers::toString(r.status) << " | " << r.cost
-                << " | " << r.max_violation << " | " << r.iterations << " | " << r.time_s << " |" << std::endl;
+      const auto r = solveRow(prefix.str(), name, *b.problem, verbose, max_time);
       if (terms) printTerms(r.solution);
     }
     return 0;
@@ -146,10 +155,9 @@ int main(int argc, char** argv) {
     std::cout << "| scenario | N | solver | status | cost | max violation | iterations | time (s) |\n"
                  "|---|---|---|---|---|---|---|---|\n";
     for (const std::string& scenario : scenarios) {
-      const auto& spec = marmot::problems::findProblem(scenario);
       std::optional<marmot::problems::BuiltProblem> built_scenario;
       try {
-        built_scenario = spec.build({settings.nodes, ""});
+        built_scenario = marmot::problems::findProblem(scenario).build({settings.nodes, ""});
       } catch (const std::exception& e) {
         std::cout << "| " << scenario << " | " << settings.nodes << " | (all) | not built: " << e.what() << " | | | | |"
                   << std::endl;
@@ -157,13 +165,7 @@ int main(int argc, char** argv) {
       }
       const auto& b = *built_scenario;
       for (const std::string& name : solvers) {
-        marmot::solvers::Options options;
-        options.verbosity = verbose ? 1 : 0;
-        options.max_time_s = max_time;
-        const auto r = marmot::solvers::makeSolver(name)->solve(*b.problem, options);
-        std::cout << "| " << scenario << " | " << b.problem->N() << " | " << r.solver << " | "
-                  << marmot::solvers::toString(r.status) << " | " << r.cost << " | " << r.max_violation << " | "
-                  << r.iterations << " | " << r.time_s << " |" << std::endl;
+        const auto r = solveRow(scenario + " | " + std::to_string(b.problem->N()), name, *b.problem, verbose, max_time);
         if (terms) printTerms(r.solution);
       }
     }
@@ -216,13 +218,8 @@ int main(int argc, char** argv) {
   std::cout << "| scenario | N | solver | status | cost | max violation | iterations | time (s) |\n"
                "|---|---|---|---|---|---|---|---|\n";
   for (const std::string& name : solvers) {
-    marmot::solvers::Options options;
-    options.verbosity = verbose ? 1 : 0;
-    options.max_time_s = max_time;
-    const auto r = marmot::solvers::makeSolver(name)->solve(*built.problem, options);
-    std::cout << "| marm-single-stance-1g | " << settings.nodes << " | " << r.solver << " | "
-              << marmot::solvers::toString(r.status) << " | " << r.cost << " | " << r.max_violation << " | "
-              << r.iterations << " | " << r.time_s << " |\n";
+    const auto r = solveRow("marm-single-stance-1g | " + std::to_string(settings.nodes), name, *built.problem, verbose,
+                            max_time);
     if (terms) printTerms(r.solution);
     if (verbose) std::cout << r.message << "\n";
   }
