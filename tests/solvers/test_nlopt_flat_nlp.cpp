@@ -61,21 +61,27 @@ TEST(FlatNlp, DoubleIntegratorDerivativesMatchFiniteDifferences) {
   expectDerivativesMatchFiniteDifferences(flat, z, 1e-7);
 }
 
-TEST(FlatNlp, FreeFlyerDerivativesMatchFiniteDifferencesAwayFromTheReference) {
-  const auto space = test::freeBodySpace();
-  ocp::Problem p = test::freeFlyerReorientation(3, space);
-  // A term naming the same block twice (x at node 0 as x and as x.atNode(0)) and a cost mixing
-  // the quaternion and the twist, so the chain matrix and the merging of duplicates are exercised.
+/// The free-flyer problem plus a constraint `coupling` naming the same block twice (x at node 0 as
+/// x and as x.atNode(0)) and a cost mixing the quaternion and the twist, so the chain matrix and the
+/// merging of duplicates are exercised.
+ocp::Problem withCouplingTerms(ocp::Problem p, std::shared_ptr<ocp::TermFunction> coupling) {
   const auto x = p.variableByName("x");
-  p.addConstraint("twice", ocp::NodeSet::initial(), {x, x.atNode(0)},
-                  ocp::makeTerm(2, [](const auto& in, auto r) {
-                    r[0] = in[0][3] * in[1][4] + in[0][0];
-                    r[1] = in[0][6] * in[1][7] - in[1][12];
-                  }),
+  p.addConstraint("twice", ocp::NodeSet::initial(), {x, x.atNode(0)}, std::move(coupling),
                   VecX<double>::Constant(2, -1.0), VecX<double>::Constant(2, 1.0));
   p.addCost("quaternion_twist", ocp::NodeSet::all(), {x}, ocp::makeTerm(1, [](const auto& in, auto r) {
               r[0] = in[0][3] * in[0][7] + in[0][5] * in[0][5] + in[0][1] * in[0][10];
             }));
+  return p;
+}
+
+TEST(FlatNlp, FreeFlyerDerivativesMatchFiniteDifferencesAwayFromTheReference) {
+  const auto space = test::freeBodySpace();
+  const ocp::Problem p = withCouplingTerms(test::freeFlyerReorientation(3, space),
+                                           ocp::makeTerm(2, [](const auto& in, auto r) {
+                                             r[0] = in[0][3] * in[1][4] + in[0][0];
+                                             r[1] = in[0][6] * in[1][7] - in[1][12];
+                                           }));
+  const auto x = p.variableByName("x");
   const ocp::Transcription nlp(p);
   FlatNlp flat(nlp, scrambled(nlp, 0.4));
   std::srand(11);
@@ -158,37 +164,31 @@ VecX<double> lagrangianGradient(FlatNlp& flat, const VecX<double>& z, double obj
 // constraint naming one block twice).
 TEST(FlatNlp, ConstraintHessianMatchesFiniteDifferencesOfTheGradient) {
   const auto space = test::freeBodySpace();
-  ocp::Problem p = test::freeFlyerReorientation(3, space);
-  const auto x = p.variableByName("x");
-  p.addConstraint("twice", ocp::NodeSet::initial(), {x, x.atNode(0)},
-                  ocp::makeTerm(2, [](const auto& in, auto r) {
-                    r[0] = in[0][3] * in[1][4] + in[0][0] * in[0][0];
-                    r[1] = sin(in[0][6]) * in[1][7] - in[1][12];
-                  }),
-                  VecX<double>::Constant(2, -1.0), VecX<double>::Constant(2, 1.0));
-  p.addCost("quaternion_twist", ocp::NodeSet::all(), {x}, ocp::makeTerm(1, [](const auto& in, auto r) {
-              r[0] = in[0][3] * in[0][7] + in[0][5] * in[0][5] + in[0][1] * in[0][10];
-            }));
+  // The coupling constraint with curvature in every entry (a square, a sine).
+  const ocp::Problem p = withCouplingTerms(test::freeFlyerReorientation(3, space),
+                                           ocp::makeTerm(2, [](const auto& in, auto r) {
+                                             r[0] = in[0][3] * in[1][4] + in[0][0] * in[0][0];
+                                             r[1] = sin(in[0][6]) * in[1][7] - in[1][12];
+                                           }));
   const ocp::Transcription nlp(p);
   FlatNlp flat(nlp, scrambled(nlp, 0.4));
   std::srand(5);
   const VecX<double> z = VecX<double>::Random(flat.numVariables()) * 0.5;
   const VecX<double> lambda = VecX<double>::Random(flat.numConstraints());
-  for (double obj_factor : {0.0}) {
-    const MatX<double> H = denseHessian(flat, z, obj_factor, lambda);
-    const double h = 1e-6;
-    MatX<double> fd(flat.numVariables(), flat.numVariables());
-    for (int j = 0; j < flat.numVariables(); ++j) {
-      VecX<double> zp = z, zm = z;
-      zp[j] += h;
-      zm[j] -= h;
-      fd.col(j) = (lagrangianGradient(flat, zp, obj_factor, lambda) - lagrangianGradient(flat, zm, obj_factor, lambda)) / (2 * h);
-    }
-    const MatX<double> sym = 0.5 * (fd + fd.transpose());
-    // Forward differences inside hessianValues: ~1e-7 relative to the entries' scale.
-    EXPECT_LT((H - sym).cwiseAbs().maxCoeff(), 1e-5 * (1 + sym.cwiseAbs().maxCoeff()));
-    EXPECT_GT(sym.cwiseAbs().maxCoeff(), 1e-2);  // not a vacuous comparison
+  const double obj_factor = 0.0;
+  const MatX<double> H = denseHessian(flat, z, obj_factor, lambda);
+  const double h = 1e-6;
+  MatX<double> fd(flat.numVariables(), flat.numVariables());
+  for (int j = 0; j < flat.numVariables(); ++j) {
+    VecX<double> zp = z, zm = z;
+    zp[j] += h;
+    zm[j] -= h;
+    fd.col(j) = (lagrangianGradient(flat, zp, obj_factor, lambda) - lagrangianGradient(flat, zm, obj_factor, lambda)) / (2 * h);
   }
+  const MatX<double> sym = 0.5 * (fd + fd.transpose());
+  // Forward differences inside hessianValues: ~1e-7 relative to the entries' scale.
+  EXPECT_LT((H - sym).cwiseAbs().maxCoeff(), 1e-5 * (1 + sym.cwiseAbs().maxCoeff()));
+  EXPECT_GT(sym.cwiseAbs().maxCoeff(), 1e-2);  // not a vacuous comparison
 }
 
 TEST(TestProblems, RestToRestOracleMatchesItsClosedForm) {
