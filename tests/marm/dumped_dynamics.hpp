@@ -38,10 +38,14 @@ inline DumpedDynamics recomputeDumpedDynamics(const Model& m, const ocp::Solutio
   return out;
 }
 
-/// Writes `traj` as a trajectory file of `problem` and reports it with `marmot report`'s code.
+/// A path in the temporary directory.
+inline std::string temporaryPath(const std::string& file_name) {
+  return (std::filesystem::temp_directory_path() / file_name).string();
+}
+
+/// Writes `traj` to `path` as a trajectory file of `problem` and reports it with `marmot report`'s code.
 inline problems::TrajectoryReport reportWritten(const ocp::Solution& traj, const std::string& problem,
-                                               const std::string& status, const std::string& file_name) {
-  const std::string path = (std::filesystem::temp_directory_path() / file_name).string();
+                                               const std::string& status, const std::string& path) {
   ocp::TrajectoryMetadata meta;
   meta.problem = problem;
   meta.status = status;

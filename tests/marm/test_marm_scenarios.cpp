@@ -94,7 +94,7 @@ TEST(ZeroGravityTransport, SolvesUnderTheTorqueBudgetWithConsistentDynamics) {
 
   // The paper's figure: without gravity every joint under 20 N m; SIROM, collision, tilt within.
   const problems::TrajectoryReport report =
-      testing::reportWritten(traj, spec.name, solvers::toString(r.status), "marmot_zero_gravity_test.csv");
+      testing::reportWritten(traj, spec.name, solvers::toString(r.status), testing::temporaryPath("marmot_zero_gravity_test.csv"));
   bool budget_row = false;
   for (const problems::ReportRow& row : report.rows) {
     EXPECT_TRUE(row.within()) << row.group << " / " << row.name << ": " << row.value << " vs " << row.limit;

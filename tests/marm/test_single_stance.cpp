@@ -14,8 +14,8 @@
 #include <iostream>
 #include <limits>
 
+#include "dumped_dynamics.hpp"
 #include "marmot/dynamics/kinematics.hpp"
-#include "marmot/dynamics/rnea.hpp"
 #include "marmot/dynamics/urdf.hpp"
 #include "marmot/executor/executor.hpp"
 #include "marmot/executor/loop_clock.hpp"
@@ -95,31 +95,18 @@ TEST(SingleStance, SolvesWithinEveryLimitAndDumpsConsistentInverseDynamics) {
   const ocp::Solution traj = built.trajectory(r.solution);
   const SingleStanceSetup setup = singleStanceSetup(singleStanceParameters(), SingleStanceSettings{});
   const Model& m = *setup.model;
-  const auto &q = traj["q"], &v = traj["v"], &a = traj["a"], &tau = traj["tau"], &f = traj["f_arm_1_TCP"];
+  const auto &q = traj["q"], &v = traj["v"];
   ASSERT_EQ(q.size(), 11u);
   EXPECT_TRUE(v.front().isZero(0.0));
   EXPECT_TRUE(v.back().isZero(0.0));
-  Data<double> data(m);
-  double tau_error = 0.0, base_residual = 0.0;
-  for (std::size_t k = 0; k < q.size(); ++k) {
-    // Independent of balanceContactWrenches: RNEA with the dumped wrench as an external force.
-    const std::vector<FrameWrench<double>> fext = {
-        {m.frameIndex(marmTcpFrame(1)), Force<double>(f[k].head<3>(), f[k].tail<3>()), ReferenceFrame::Local}};
-    const VecX<double> recomputed = rnea<double>(m, data, q[k], v[k], a[k], fext);
-    tau_error = std::max(tau_error, (recomputed - tau[k]).cwiseAbs().maxCoeff());
-    base_residual = std::max(base_residual, recomputed.head<6>().cwiseAbs().maxCoeff());
-  }
-  EXPECT_LT(tau_error, 1e-9);
-  EXPECT_LT(base_residual, 1e-6);
+  const testing::DumpedDynamics dd = testing::recomputeDumpedDynamics(m, traj, {marmTcpFrame(1)});
+  EXPECT_LT(dd.tau_error, 1e-9);
+  EXPECT_LT(dd.base_residual, 1e-6);
 
   // Written and read back, the report holds every figure within its limit: hip and knee <= 200,
   // wrist <= 100 N m, SIROM loads, collision margin, tilt, clearance.
-  const std::string path = (std::filesystem::temp_directory_path() / "marmot_single_stance_test.csv").string();
-  ocp::TrajectoryMetadata meta;
-  meta.problem = spec.name;
-  meta.status = solvers::toString(r.status);
-  ocp::writeTrajectory(path, traj, meta);
-  const problems::TrajectoryReport report = problems::reportTrajectory(ocp::readTrajectory(path));
+  const std::string path = testing::temporaryPath("marmot_single_stance_test.csv");
+  const problems::TrajectoryReport report = testing::reportWritten(traj, spec.name, solvers::toString(r.status), path);
   int torque_rows = 0, sirom_rows = 0;
   for (const problems::ReportRow& row : report.rows) {
     EXPECT_TRUE(row.within()) << row.group << " / " << row.name << ": " << row.value << " vs " << row.limit << " ("
