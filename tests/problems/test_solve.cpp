@@ -26,7 +26,10 @@ struct SolveCase {
 bool knownFailure(const SolveCase& c) {
   static const std::vector<std::array<std::string, 3>> known = {
       // Converged to a different, cheaper local optimum: 58.22550 (Ipopt warm-started from it stays
-      // at 58.22552 with violation 9e-12), 1.04 % below Kelly's 58.8392 (Ipopt: 58.82970).
+      // at 58.22552 with violation 9e-12), 1.04 % below Kelly's 58.8392 (Ipopt: 58.82970). It is a
+      // real swing, not an artefact: MuJoCo shooting from its nodes lands on the next ones to RK4's
+      // local error, and at N = 200 it costs 58.0829 against Ipopt's 58.8181
+      // (tests/oracle/test_cart_pole_replay.cpp). Kelly's figure is a local optimum.
       {"cart-pole", "ceres", "rk4"},
       // Converges (21 outer iterations, 288 s, violation 1.9e-8) to the same cheaper local optimum as
       // rk4: 58.22498, error 1.04e-2 (was: time limit after 7 outer iterations, cost 49.59).
