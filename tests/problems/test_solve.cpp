@@ -49,6 +49,12 @@ bool knownFailure(const SolveCase& c) {
       // modes 3/4/9: LSQ subproblem iteration limit or incompatible linearised constraints) or an
       // ftol stop on a repeated point at an infeasible iterate. Row scaling by the Jacobian at the
       // start and a restart from the returned point were tried and did not help.
+      // Tried (2026-12-17, not kept): a physical guess, full thrust until m = m_f then coasting to the
+      // apex (t = 0.18736, h = 1.01251) simulated on the grid. Ipopt rk4 then needs 25 iterations
+      // (not 481), Ipopt CVODES converges from a 0.2 final-time guess (113 its) but not from the apex
+      // time (iteration limit), Ceres stays infeasible, and SLSQP stops after 4-9 iterations on an
+      // ftol stop at the guess (h = 1.01251, inside the 1e-3 tolerance without solving): the guess
+      // would make this test unable to fail, so COPS's guess stays.
       {"goddard", "nlopt", "rk4"},
       {"goddard", "nlopt", "cvodes"},
   };
