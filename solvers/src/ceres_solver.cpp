@@ -31,7 +31,7 @@
 
 #include "ceres_bounds.hpp"
 #include "ceres_manifold.hpp"
-#include "ceres_multipliers.hpp"
+#include "kkt_multipliers.hpp"
 #include "ceres_terms.hpp"
 #include "marmot/solvers/backends.hpp"
 #include "marmot/solvers/ceres_solver.hpp"

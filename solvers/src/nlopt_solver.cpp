@@ -16,6 +16,7 @@
 #include <string>
 
 #include "flat_nlp.hpp"
+#include "kkt_multipliers.hpp"
 #include "marmot/solvers/backends.hpp"
 
 namespace marmot::solvers {
@@ -188,6 +189,13 @@ void setTolerances(nlopt::opt& o, const Options& options) {
   o.set_xtol_rel(options.step_tolerance);
 }
 
+/// A stop is Converged when the projected Lagrangian gradient (least-squares multipliers) is below
+/// this times max(1, |∇f|∞), or below Options::optimality_tolerance. NLopt's algorithms have no
+/// stationarity test of their own. Their real answers measured 6e-9 to 2.3e-5 (SLSQP on the named
+/// problems) and 1.7e-4 relative (MMA on HS071, a first-order method); a stalled SLSQP 4.95. Loose
+/// on purpose: it catches stops that are not optima, not answers of low accuracy.
+constexpr double kStationarityTolerance = 1e-2;
+
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
@@ -327,6 +335,22 @@ class NloptSolver final : public Solver {
         reason += (thrown.empty() ? "" : " (" + thrown + ")") + ", violation " + number(violation);
         break;
       default: result.status = Status::NumericalFailure; break;
+    }
+    if (result.status == Status::Converged) {
+      // NLopt's ftol/xtol stops also end a stalled line search (SLSQP on Goddard from a coasting
+      // guess: 4 iterations, "converged" with a stationarity of 4.95 against 2e-5 for its real
+      // answers): an answer is Converged only if it is first-order stationary.
+      const detail::Stationarity st = detail::projectedStationarity(
+          nlp, x, detail::constraintBounds(nlp), std::max(options.constraint_tolerance, 1e-8));
+      const double limit = std::max(options.optimality_tolerance, kStationarityTolerance * std::max(1.0, st.gradient));
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "; first-order stationarity %.3g (limit %.3g: least-squares multipliers)", st.value,
+                    limit);
+      reason += buf;
+      if (!(st.value <= limit)) {
+        result.status = Status::NotConverged;
+        reason += ", above the limit: the stop is not a local optimum";
+      }
     }
     const auto& counts = flat.counts();
     result.iterations = ctx.iterations;

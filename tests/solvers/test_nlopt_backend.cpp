@@ -1,6 +1,7 @@
 // The NLopt backend on problems with known answers: HS071 with every algorithm, the rest-to-rest
 // double integrator against its exact discrete optimum, minimum time (T* = 2) and an infeasible
-// variant, bounds, warm starts, a free-flyer state on SE(3), limits and bad input.
+// variant, bounds, warm starts, a free-flyer state on SE(3), limits, stops that are not optima and
+// bad input.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -163,6 +164,44 @@ TEST(NloptBackend, IterationLimitIsReportedAsSuch) {
   report("max_iterations = 3", r);
   EXPECT_EQ(r.status, Status::IterationLimit) << r.message;
   EXPECT_LE(r.iterations, 4);
+}
+
+/// min (x - 2)^4 + (y - c)^2 over the box [-5, 5]^2 from (0, 0): x in a flat quartic valley; the
+/// optimum is (2, c) for |c| <= 5, (2, 5) on the bound for c > 5 (gradient 2 (5 - c) held there).
+ocp::Problem quarticValley(double c) {
+  using namespace ocp;
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 2);
+  p.setBounds(x, NodeSet::all(), Eigen::Vector2d::Constant(-5.0), Eigen::Vector2d::Constant(5.0));
+  p.setInitialGuess(x, NodeSet::all(), Eigen::Vector2d::Zero());
+  p.addCost("f", NodeSet::initial(), {x}, makeTerm(1, [c](const auto& in, auto r) {
+              const auto d = in[0][0] - 2.0;
+              r[0] = d * d * d * d + (in[0][1] - c) * (in[0][1] - c);
+            }));
+  return p;
+}
+
+// NLopt's ftol/xtol stops say nothing about optimality; the backend checks the projected Lagrangian
+// gradient before it says Converged. With relative tolerances of 2 every algorithm stops within a
+// few steps, away from (2, -1) (measured: SLSQP at x = 1.784, stationarity 0.040; MMA 0.78; CCSAQ
+// 1.7; COBYLA 2; AUGLAG-LBFGS 1.7; limits 0.01-0.02): not converged. With tight ones the answer
+// on the bound (c = 7) is converged: the bound's share of the gradient is not counted.
+TEST(NloptBackend, AStopAwayFromAnOptimumIsNotConverged) {
+  for (const char* algorithm : {"slsqp", "mma", "ccsaq", "cobyla", "auglag-lbfgs"}) {
+    Options o = tightOptions();
+    o.cost_tolerance = o.step_tolerance = 2.0;
+    const Result r = makeNloptSolver(algorithm)->solve(quarticValley(-1.0), o);
+    report("loose stop", r);
+    EXPECT_EQ(r.status, Status::NotConverged) << r.message;
+    EXPECT_FALSE(r.usable());
+    EXPECT_NE(r.message.find("first-order stationarity"), std::string::npos) << r.message;
+  }
+  const Result r = makeNloptSolver("slsqp")->solve(quarticValley(7.0), tightOptions());
+  report("tight stop", r);
+  ASSERT_EQ(r.status, Status::Converged) << r.message;
+  EXPECT_NEAR(r.solution["x"][0][0], 2.0, 5e-2);  // the quartic valley: measured 0.026 off
+  EXPECT_NEAR(r.solution["x"][0][1], 5.0, 1e-9);
 }
 
 TEST(NloptBackend, UnknownAlgorithmsAreRejectedByName) {

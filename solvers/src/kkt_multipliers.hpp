@@ -1,6 +1,7 @@
 #pragma once
-// Constraint rows of a Transcription as flat vectors, and least-squares multiplier estimates for
-// warm starts. Private to the Ceres backend.
+// Constraint rows of a Transcription as flat vectors, least-squares multiplier estimates (the Ceres
+// backend's warm starts) and a first-order optimality measure any backend can check its answer
+// with. Private to the solvers library.
 
 #include "marmot/ocp/transcription.hpp"
 
@@ -30,5 +31,16 @@ VecX<double> lagrangianGradient(const ocp::Transcription& nlp, const ocp::Transc
 /// normal matrix J Jᵀ of multiple shooting is banded and factored by a sparse LDLᵀ.
 VecX<double> leastSquaresMultipliers(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
                                      const ConstraintBounds& bounds, double active_tolerance);
+
+/// First-order optimality of x, measured independently of the solver that produced it.
+struct Stationarity {
+  double value = 0.0;     ///< max-norm of the projected Lagrangian gradient (0 at a KKT point)
+  double gradient = 0.0;  ///< max-norm of the cost gradient alone, for a relative test
+};
+/// ∇f + Jᵀλ with the least-squares multipliers of the rows active within `active_tolerance`,
+/// projected on the variable bounds: a coordinate within `active_tolerance` of a bound counts only
+/// the part of the gradient whose descent direction leaves the bound inwards.
+Stationarity projectedStationarity(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
+                                   const ConstraintBounds& bounds, double active_tolerance);
 
 }  // namespace marmot::solvers::detail

@@ -1,4 +1,4 @@
-#include "ceres_multipliers.hpp"
+#include "kkt_multipliers.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>
@@ -130,6 +130,31 @@ VecX<double> leastSquaresMultipliers(const ocp::Transcription& nlp, const ocp::T
     lambda[row] = l;
   }
   return lambda;
+}
+
+Stationarity projectedStationarity(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
+                                   const ConstraintBounds& bounds, double active_tolerance) {
+  const VecX<double> lambda = leastSquaresMultipliers(nlp, x, bounds, active_tolerance);
+  const VecX<double> grad = lagrangianGradient(nlp, x, lambda);
+  Stationarity out;
+  const VecX<double> cost_gradient = lagrangianGradient(nlp, x, VecX<double>::Zero(lambda.size()));
+  out.gradient = cost_gradient.size() ? cost_gradient.cwiseAbs().maxCoeff() : 0.0;
+  VecX<double> projected = grad.cwiseAbs();
+  for (std::size_t i = 0; i < nlp.blocks().size(); ++i) {
+    const auto& b = nlp.blocks()[i];
+    for (int c = 0; c < b.nx; ++c) {
+      const int j = b.linear[c];
+      if (j < 0) continue;
+      const double g = grad[b.tangent_offset + j];
+      const bool at_lower = x[i][c] <= b.lower[c] + active_tolerance;
+      const bool at_upper = x[i][c] >= b.upper[c] - active_tolerance;
+      if (at_lower && at_upper) projected[b.tangent_offset + j] = 0.0;  // held by lower == upper
+      else if (at_lower) projected[b.tangent_offset + j] = std::max(0.0, -g);
+      else if (at_upper) projected[b.tangent_offset + j] = std::max(0.0, g);
+    }
+  }
+  out.value = projected.size() ? projected.maxCoeff() : 0.0;
+  return out;
 }
 
 }  // namespace marmot::solvers::detail
