@@ -39,7 +39,8 @@ void printTerms(const marmot::ocp::Solution& s) {
 }
 
 /// Solves `problem` with `solver` (the bench's options) and prints one table row:
-/// "| <prefix> | solver | status | cost | max violation | iterations | time (s) |".
+/// "| <prefix> | solver | status | cost | max violation | iterations | time (s) |" (verbose: the
+/// iteration log before it and the solver's message after it).
 marmot::solvers::Result solveRow(const std::string& prefix, const std::string& solver,
                                  const marmot::ocp::Problem& problem, bool verbose, double max_time) {
   marmot::solvers::Options options;
@@ -48,6 +49,7 @@ marmot::solvers::Result solveRow(const std::string& prefix, const std::string& s
   const auto r = marmot::solvers::makeSolver(solver)->solve(problem, options);
   std::cout << "| " << prefix << " | " << r.solver << " | " << marmot::solvers::toString(r.status) << " | " << r.cost
             << " | " << r.max_violation << " | " << r.iterations << " | " << r.time_s << " |" << std::endl;
+  if (verbose) std::cout << "  (" << r.solver << ": " << r.message << ")" << std::endl;
   return r;
 }
 
@@ -139,6 +141,7 @@ int main(int argc, char** argv) {
     marmot::marm::DoubleStanceSettings ds;
     ds.nodes = settings.nodes;
     ds.posture_starts = settings.posture_starts;
+    ds.self_collision = settings.self_collision;
     const auto b = marmot::marm::buildDoubleStance(parameters, ds);
     std::cout << "postures: start " << b.start.effort_ratio << ", goal " << b.goal.effort_ratio << "\n"
               << "| scenario | thigh | shin | N | solver | status | cost | max violation | iterations | time (s) |\n"
@@ -221,6 +224,5 @@ int main(int argc, char** argv) {
     const auto r = solveRow("marm-single-stance-1g | " + std::to_string(settings.nodes), name, *built.problem, verbose,
                             max_time);
     if (terms) printTerms(r.solution);
-    if (verbose) std::cout << r.message << "\n";
   }
 }
