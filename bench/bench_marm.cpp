@@ -1,5 +1,6 @@
 // bench_marm: the MARM scenarios with every backend in one process; prints a markdown table of
-// status, cost, violation, iterations and time, and (with --terms) each term's worst violation.
+// status, cost, violation, iterations and time, and (with --terms) each term's worst violation
+// and a derivative check of every term at the guess.
 //   bench_marm [--nodes N] [--solvers ceres,ipopt] [--no-collision] [--verbose] [--terms]
 //              [--thigh L --shin L] [--effort-scale S] [--max-time S] [--codesign l1,l2,...]
 //              [--double-codesign l1,l2,...] [--scenarios name1,name2,...] [--double-solve]
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "comma_list.hpp"
+#include "marmot/ocp/derivative_check.hpp"
 #include "marmot/ocp/transcription.hpp"
 #include "marmot/problems/marm/marm_scenarios.hpp"
 #include "marmot/problems/marm/double_stance.hpp"
@@ -217,6 +219,8 @@ int main(int argc, char** argv) {
     const marmot::ocp::Transcription nlp(*built.problem);
     std::cout << "initial guess:\n";
     printTerms(nlp.solution(nlp.initialPoint()));
+    // Every term's Jacobian against central differences at the guess (analytic and Jet ones alike).
+    std::cout << "derivatives at the guess: " << marmot::ocp::checkDerivatives(nlp, nlp.initialPoint()).summary() << "\n";
   }
   std::cout << "| scenario | N | solver | status | cost | max violation | iterations | time (s) |\n"
                "|---|---|---|---|---|---|---|---|\n";

@@ -9,6 +9,7 @@ marmot_add_library(constraints
     src/joint_limits.cpp
     src/collision_model.cpp
     src/self_collision.cpp
+    src/self_collision_soft_min.cpp
   PUBLIC_DEPS marmot::ocp
   PRIVATE_DEPS fcl)
 # collision_model.cpp reads <collision> elements with urdfdom.

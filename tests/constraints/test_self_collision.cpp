@@ -10,6 +10,7 @@
 
 #include "marmot/constraints/self_collision.hpp"
 #include "marmot/dynamics/dynamics.hpp"
+#include "constraints/evaluate_term.hpp"
 #include "support/test_models.hpp"
 
 namespace marmot::constraints {
@@ -31,14 +32,7 @@ std::shared_ptr<const CollisionModel> armCollision(bool floating_base = false) {
       CollisionModel::fromUrdfFile(MARMOT_COLLISION_ARM_URDF, armModel(floating_base)));
 }
 
-VecX<double> evaluateTerm(const SelfCollisionDistance& term, const VecX<double>& x) {
-  std::vector<VecX<double>> values = {x};
-  ocp::TermArgs<double> args;
-  args.values = values;
-  VecX<double> out = VecX<double>::Zero(term.outputSize());
-  term.evaluate(args, out);
-  return out;
-}
+using test::evaluateTerm;
 
 MatX<double> termJacobian(const SelfCollisionDistance& term, const VecX<double>& x, int ndx, VecX<double>* value) {
   std::vector<VecX<double>> values = {x};
