@@ -52,23 +52,11 @@ bool BoundActiveSet::update(const ocp::Transcription::Point& x, const VecX<doubl
 }
 
 double BoundActiveSet::stationarity(const ocp::Transcription::Point& x, const VecX<double>& g) const {
-  VecX<double> projected = g.cwiseAbs();
-  for (std::size_t i = 0; i < nlp_.blocks().size(); ++i) {
-    const auto& b = nlp_.blocks()[i];
-    for (int c = 0; c < b.nx; ++c) {
-      const int j = b.linear[c];
-      if (j < 0) continue;
-      const double gj = g[b.tangent_offset + j];
-      const int s = side(x, static_cast<int>(i), c);
-      if (fixed(static_cast<int>(i), c)) {
-        projected[b.tangent_offset + j] = 0.0;  // held: any gradient is balanced by its bound
-        continue;
-      }
-      if (s < 0) projected[b.tangent_offset + j] = std::max(0.0, -gj);
-      if (s > 0) projected[b.tangent_offset + j] = std::max(0.0, gj);
-    }
-  }
-  return projected.size() ? projected.maxCoeff() : 0.0;
+  return projectedGradientNorm(nlp_, g, [&](int i, int c) {
+    if (fixed(i, c)) return BoundSide::Held;
+    const int s = side(x, i, c);
+    return s < 0 ? BoundSide::Lower : s > 0 ? BoundSide::Upper : BoundSide::Inside;
+  });
 }
 
 void BoundActiveSet::apply(ceres::Problem& problem, ocp::Transcription::Point& x,

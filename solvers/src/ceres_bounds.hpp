@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ceres_manifold.hpp"
+#include "kkt_multipliers.hpp"
 #include "marmot/ocp/transcription.hpp"
 
 namespace marmot::solvers::detail {

@@ -132,28 +132,41 @@ VecX<double> leastSquaresMultipliers(const ocp::Transcription& nlp, const ocp::T
   return lambda;
 }
 
-Stationarity projectedStationarity(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
-                                   const ConstraintBounds& bounds, double active_tolerance) {
-  const VecX<double> lambda = leastSquaresMultipliers(nlp, x, bounds, active_tolerance);
-  const VecX<double> grad = lagrangianGradient(nlp, x, lambda);
-  Stationarity out;
-  const VecX<double> cost_gradient = lagrangianGradient(nlp, x, VecX<double>::Zero(lambda.size()));
-  out.gradient = cost_gradient.size() ? cost_gradient.cwiseAbs().maxCoeff() : 0.0;
-  VecX<double> projected = grad.cwiseAbs();
+double projectedGradientNorm(const ocp::Transcription& nlp, const VecX<double>& g,
+                             const std::function<BoundSide(int block, int coordinate)>& side) {
+  VecX<double> projected = g.cwiseAbs();
   for (std::size_t i = 0; i < nlp.blocks().size(); ++i) {
     const auto& b = nlp.blocks()[i];
     for (int c = 0; c < b.nx; ++c) {
       const int j = b.linear[c];
       if (j < 0) continue;
-      const double g = grad[b.tangent_offset + j];
-      const bool at_lower = x[i][c] <= b.lower[c] + active_tolerance;
-      const bool at_upper = x[i][c] >= b.upper[c] - active_tolerance;
-      if (at_lower && at_upper) projected[b.tangent_offset + j] = 0.0;  // held by lower == upper
-      else if (at_lower) projected[b.tangent_offset + j] = std::max(0.0, -g);
-      else if (at_upper) projected[b.tangent_offset + j] = std::max(0.0, g);
+      const int t = b.tangent_offset + j;
+      switch (side(static_cast<int>(i), c)) {
+        case BoundSide::Inside: break;
+        case BoundSide::Lower: projected[t] = std::max(0.0, -g[t]); break;
+        case BoundSide::Upper: projected[t] = std::max(0.0, g[t]); break;
+        case BoundSide::Held: projected[t] = 0.0; break;  // any gradient is balanced by its bound
+      }
     }
   }
-  out.value = projected.size() ? projected.maxCoeff() : 0.0;
+  return projected.size() ? projected.maxCoeff() : 0.0;
+}
+
+Stationarity projectedStationarity(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
+                                   const ConstraintBounds& bounds, double active_tolerance) {
+  const VecX<double> lambda = leastSquaresMultipliers(nlp, x, bounds, active_tolerance);
+  const VecX<double> cost_gradient = lagrangianGradient(nlp, x, VecX<double>::Zero(lambda.size()));
+  Stationarity out;
+  out.gradient = cost_gradient.size() ? cost_gradient.cwiseAbs().maxCoeff() : 0.0;
+  out.value = projectedGradientNorm(nlp, lagrangianGradient(nlp, x, lambda), [&](int i, int c) {
+    const auto& b = nlp.blocks()[i];
+    const bool at_lower = x[i][c] <= b.lower[c] + active_tolerance;
+    const bool at_upper = x[i][c] >= b.upper[c] - active_tolerance;
+    if (at_lower && at_upper) return BoundSide::Held;
+    if (at_lower) return BoundSide::Lower;
+    if (at_upper) return BoundSide::Upper;
+    return BoundSide::Inside;
+  });
   return out;
 }
 

@@ -3,6 +3,8 @@
 // backend's warm starts) and a first-order optimality measure any backend can check its answer
 // with. Private to the solvers library.
 
+#include <functional>
+
 #include "marmot/ocp/transcription.hpp"
 
 namespace marmot::solvers::detail {
@@ -31,6 +33,16 @@ VecX<double> lagrangianGradient(const ocp::Transcription& nlp, const ocp::Transc
 /// normal matrix J Jᵀ of multiple shooting is banded and factored by a sparse LDLᵀ.
 VecX<double> leastSquaresMultipliers(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
                                      const ConstraintBounds& bounds, double active_tolerance);
+
+/// Where a linear coordinate of a block sits against its bounds (Held: lower == upper).
+enum class BoundSide { Inside, Lower, Upper, Held };
+
+/// Max-norm of the tangent gradient g projected on the variable bounds: |g_j| on a free
+/// coordinate; at a bound only a component whose descent direction -g points inwards (g < 0 at the
+/// lower bound, g > 0 at the upper); 0 on a held coordinate. `side(block, c)` places ambient
+/// coordinate c of a block (called for linear coordinates only).
+double projectedGradientNorm(const ocp::Transcription& nlp, const VecX<double>& g,
+                             const std::function<BoundSide(int block, int coordinate)>& side);
 
 /// First-order optimality of x, measured independently of the solver that produced it.
 struct Stationarity {
