@@ -40,6 +40,23 @@ void printTerms(const marmot::ocp::Solution& s) {
   }
 }
 
+/// The collision pairs within 1e-4 m of `margin` at some node of `s` (the active ones), with the
+/// nodes where they are.
+void printNearPairs(const marmot::constraints::CollisionModel& collision, const marmot::ocp::Solution& s,
+                    double margin) {
+  marmot::constraints::CollisionData data(collision);
+  const auto& q = s["q"];
+  std::vector<std::string> lines(collision.numPairs());
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    marmot::constraints::computeDistances(collision, data, q[k]);
+    for (int i = 0; i < collision.numPairs(); ++i)
+      if (data.distances[i].distance < margin + 1e-4)
+        lines[i] += " " + std::to_string(k) + ":" + std::to_string(data.distances[i].distance);
+  }
+  for (int i = 0; i < collision.numPairs(); ++i)
+    if (!lines[i].empty()) std::cout << "    near pair " << collision.describePair(i) << " at" << lines[i] << "\n";
+}
+
 /// Solves `problem` with `solver` (the bench's options) and prints one table row:
 /// "| <prefix> | solver | status | cost | max violation | iterations | time (s) |" (verbose: the
 /// iteration log before it and the solver's message after it).
@@ -153,6 +170,7 @@ int main(int argc, char** argv) {
     for (const std::string& name : solvers) {
       const auto r = solveRow(prefix.str(), name, *b.problem, verbose, max_time);
       if (terms) printTerms(r.solution);
+      if (terms && b.setup.collision) printNearPairs(*b.setup.collision, r.solution, ds.collision_margin);
     }
     return 0;
   }

@@ -8,6 +8,7 @@ marmot_add_library(constraints
     src/regularisation.cpp
     src/joint_limits.cpp
     src/collision_model.cpp
+    src/shape_geometry.cpp
     src/self_collision.cpp
     src/self_collision_soft_min.cpp
   PUBLIC_DEPS marmot::ocp

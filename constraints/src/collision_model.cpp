@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "marmot/dynamics/kinematics.hpp"
+#include "shape_geometry.hpp"
 
 namespace marmot::constraints {
 
@@ -26,6 +27,9 @@ struct CollisionData::FclObjects {
 };
 
 namespace {
+
+using detail::PointDistance;
+using detail::pointToShape;
 
 std::shared_ptr<fcl::CollisionGeometryd> makeFclShape(const Shape& s) {
   switch (s.type) {
@@ -84,51 +88,6 @@ SignedDistance fclDistance(const fcl::CollisionObjectd& a, const fcl::CollisionO
   return fromResult(result, ca, cb);
 }
 
-/// Signed distance from a point p (shape frame) to a shape, the nearest surface point and the
-/// outward unit normal there (p = surface + s n). Inside, the nearest face.
-struct PointDistance {
-  double s;
-  Vec3<double> surface, normal;
-};
-
-double signOf(double x) { return x < 0.0 ? -1.0 : 1.0; }
-
-PointDistance pointToShape(const Shape& shape, const Vec3<double>& p) {
-  switch (shape.type) {
-    case ShapeType::Sphere: {
-      const double R = shape.size.x(), len = p.norm();
-      const Vec3<double> n = len > 0.0 ? Vec3<double>(p / len) : Vec3<double>::UnitZ();
-      return {len - R, R * n, n};
-    }
-    case ShapeType::Box: {
-      const Vec3<double> h = shape.size / 2;
-      const Vec3<double> clamped = p.cwiseMax(-h).cwiseMin(h);
-      const Vec3<double> out = p - clamped;
-      if (out.norm() > 0.0) return {out.norm(), clamped, out / out.norm()};
-      Eigen::Index i;
-      const double depth = (h - p.cwiseAbs()).minCoeff(&i);
-      Vec3<double> surface = p, n = Vec3<double>::Zero();
-      surface[i] = signOf(p[i]) * h[i];
-      n[i] = signOf(p[i]);
-      return {-depth, surface, n};
-    }
-    case ShapeType::Cylinder: {
-      const double R = shape.size.x(), H = shape.size.y() / 2;
-      const double rho = std::hypot(p.x(), p.y());
-      const Vec3<double> u = rho > 0.0 ? Vec3<double>(p.x() / rho, p.y() / rho, 0.0) : Vec3<double>::UnitX();
-      const double dr = rho - R, dz = std::abs(p.z()) - H, sz = signOf(p.z());
-      const Vec3<double> side(R * u.x(), R * u.y(), p.z()), cap(p.x(), p.y(), sz * H);
-      if (dr > 0.0 && dz > 0.0) {  // beyond the rim
-        const Vec3<double> rim(R * u.x(), R * u.y(), sz * H);
-        return {(p - rim).norm(), rim, (p - rim).normalized()};
-      }
-      if (dr > 0.0 || (dz <= 0.0 && dr > dz)) return {dr, side, u};
-      return {dz, cap, Vec3<double>(0.0, 0.0, sz)};
-    }
-  }
-  throw std::logic_error("pointToShape: unknown shape type");
-}
-
 // Closed form for a sphere (radius r, world centre c) against shape A at oMa: exact and smooth
 // wherever the nearest point is unique, penetration included.
 SignedDistance sphereDistance(const Shape& a, const SE3<double>& oMa, double r, const Vec3<double>& c) {
@@ -151,7 +110,9 @@ SignedDistance pairDistance(const Shape& a, const SE3<double>& oMa, const fcl::C
     swapped.normal = -swapped.normal;
     return swapped;
   }
-  return fclDistance(fa, fb, oMa.p, oMb.p, distance_tolerance, penetration_tolerance);
+  const SignedDistance gjk = fclDistance(fa, fb, oMa.p, oMb.p, distance_tolerance, penetration_tolerance);
+  if (std::optional<SignedDistance> exact = detail::polishNearestPoints(a, oMa, b, oMb, gjk)) return *exact;
+  return gjk;
 }
 
 void checkDimension(double x, const char* what, const char* shape) {

@@ -1,0 +1,233 @@
+#include "shape_geometry.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace marmot::constraints::detail {
+
+namespace {
+
+double signOf(double x) { return x < 0.0 ? -1.0 : 1.0; }
+
+/// A piece of a primitive's surface in the shape frame, parametrised by s (0, 1 or 2 values):
+/// vertex p = o; edge o + s0 u; face o + s0 u + s1 v; rim (circle) o + r (cos s0 u + sin s0 v);
+/// cylinder side r (cos s0 x + sin s0 y) + s1 z. Only the rim and the side are curved, both in s0.
+struct Feature {
+  enum class Kind { Vertex, Edge, Face, Rim, Side } kind;
+  Vec3<double> o = Vec3<double>::Zero(), u = Vec3<double>::UnitX(), v = Vec3<double>::UnitY();
+  double r = 0.0;
+
+  int dim() const {
+    switch (kind) {
+      case Kind::Vertex: return 0;
+      case Kind::Edge:
+      case Kind::Rim: return 1;
+      case Kind::Face:
+      case Kind::Side: return 2;
+    }
+    return 0;
+  }
+  bool curved() const { return kind == Kind::Rim || kind == Kind::Side; }
+
+  Vec3<double> point(const double* s) const {
+    switch (kind) {
+      case Kind::Vertex: return o;
+      case Kind::Edge: return o + s[0] * u;
+      case Kind::Face: return o + s[0] * u + s[1] * v;
+      case Kind::Rim: return o + r * (std::cos(s[0]) * u + std::sin(s[0]) * v);
+      case Kind::Side: return Vec3<double>(r * std::cos(s[0]), r * std::sin(s[0]), s[1]);
+    }
+    return o;
+  }
+  /// dp/ds_i.
+  Vec3<double> tangent(const double* s, int i) const {
+    switch (kind) {
+      case Kind::Vertex: return Vec3<double>::Zero();
+      case Kind::Edge: return u;
+      case Kind::Face: return i == 0 ? u : v;
+      case Kind::Rim: return r * (-std::sin(s[0]) * u + std::cos(s[0]) * v);
+      case Kind::Side:
+        return i == 0 ? Vec3<double>(-r * std::sin(s[0]), r * std::cos(s[0]), 0.0) : Vec3<double>::UnitZ();
+    }
+    return Vec3<double>::Zero();
+  }
+  /// d^2p/ds0^2 (every other second derivative is zero).
+  Vec3<double> curvature(const double* s) const {
+    if (kind == Kind::Rim) return -r * (std::cos(s[0]) * u + std::sin(s[0]) * v);
+    if (kind == Kind::Side) return Vec3<double>(-r * std::cos(s[0]), -r * std::sin(s[0]), 0.0);
+    return Vec3<double>::Zero();
+  }
+  /// The parameters of the feature point nearest (approximately) to p.
+  void initial(const Vec3<double>& p, double* s) const {
+    const Vec3<double> d = p - o;
+    switch (kind) {
+      case Kind::Vertex: break;
+      case Kind::Edge: s[0] = d.dot(u); break;
+      case Kind::Face: s[0] = d.dot(u), s[1] = d.dot(v); break;
+      case Kind::Rim: s[0] = std::atan2(d.dot(v), d.dot(u)); break;
+      case Kind::Side: s[0] = std::atan2(p.y(), p.x()), s[1] = p.z(); break;
+    }
+  }
+};
+
+/// The features whose closure holds the point p (shape frame) to within `tol`.
+std::vector<Feature> featuresAt(const Shape& shape, const Vec3<double>& p, double tol) {
+  std::vector<Feature> out;
+  using K = Feature::Kind;
+  if (shape.type == ShapeType::Box) {
+    const Vec3<double> h = shape.size / 2;
+    std::vector<int> at;
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(p[i]) >= h[i] - tol) at.push_back(i);
+    const int n = static_cast<int>(at.size());
+    for (int mask = 1; mask < (1 << n); ++mask) {
+      Feature f{K::Vertex};
+      std::vector<int> free_axes;
+      bool fixed[3] = {false, false, false};
+      for (int j = 0; j < n; ++j)
+        if (mask & (1 << j)) fixed[at[j]] = true;
+      for (int i = 0; i < 3; ++i) {
+        if (fixed[i])
+          f.o[i] = signOf(p[i]) * h[i];
+        else
+          free_axes.push_back(i);
+      }
+      if (free_axes.size() == 1) f.kind = K::Edge, f.u = Vec3<double>::Unit(free_axes[0]);
+      if (free_axes.size() == 2)
+        f.kind = K::Face, f.u = Vec3<double>::Unit(free_axes[0]), f.v = Vec3<double>::Unit(free_axes[1]);
+      out.push_back(f);
+    }
+  } else if (shape.type == ShapeType::Cylinder) {
+    const double R = shape.size.x(), H = shape.size.y() / 2;
+    const bool side = std::abs(std::hypot(p.x(), p.y()) - R) <= tol;
+    const bool cap = std::abs(std::abs(p.z()) - H) <= tol;
+    const Vec3<double> capCentre(0.0, 0.0, signOf(p.z()) * H);
+    if (side) out.push_back(Feature{K::Side, Vec3<double>::Zero(), Vec3<double>::UnitX(), Vec3<double>::UnitY(), R});
+    if (cap) out.push_back(Feature{K::Face, capCentre});
+    if (side && cap) out.push_back(Feature{K::Rim, capCentre, Vec3<double>::UnitX(), Vec3<double>::UnitY(), R});
+  }
+  return out;
+}
+
+/// Minimises |oMa pa(s) - oMb pb(t)|^2 / 2 over (s, t) from the parameters of the given points:
+/// Newton with exact second derivatives, eigenvalue-clipped (the pair need not be unique) and a
+/// backtracking line search. Returns the two world points.
+std::pair<Vec3<double>, Vec3<double>> newtonPair(const Feature& fa, const SE3<double>& oMa, const Feature& fb,
+                                                 const SE3<double>& oMb, const Vec3<double>& pa0,
+                                                 const Vec3<double>& pb0) {
+  const int na = fa.dim(), nb = fb.dim(), n = na + nb;
+  double x[4] = {0, 0, 0, 0};
+  fa.initial(oMa.actInv(pa0), x);
+  fb.initial(oMb.actInv(pb0), x + na);
+  auto residual = [&](const double* y) { return Vec3<double>(oMa.act(fa.point(y)) - oMb.act(fb.point(y + na))); };
+  if (n == 0) return {oMa.act(fa.point(x)), oMb.act(fb.point(x + na))};
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    const Vec3<double> r = residual(x);
+    Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 4> J(3, n);
+    for (int i = 0; i < na; ++i) J.col(i) = oMa.R * fa.tangent(x, i);
+    for (int i = 0; i < nb; ++i) J.col(na + i) = -(oMb.R * fb.tangent(x + na, i));
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4> H = J.transpose() * J;
+    if (fa.curved()) H(0, 0) += r.dot(oMa.R * fa.curvature(x));
+    if (fb.curved()) H(na, na) -= r.dot(oMb.R * fb.curvature(x + na));
+    const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> g = J.transpose() * r;
+    // Newton direction with each eigenvalue replaced by its magnitude, floored: a descent
+    // direction even where the pair is not unique (parallel features) or the model is concave.
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>> eig(H);
+    const double floor = 1e-12 * std::max(1.0, eig.eigenvalues().cwiseAbs().maxCoeff());
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> step = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i) {
+      const auto& e = eig.eigenvectors().col(i);
+      step -= e * (e.dot(g) / std::max(std::abs(eig.eigenvalues()[i]), floor));
+    }
+    // Near the solution f changes by less than its rounding (f - f* ~ |s - s*|^2; r is a
+    // difference of points ~|p| from the origin, so f is rounded at ~eps |r| |p|): allow that much,
+    // so that the last Newton steps, which fix the points to ~1e-16 m, are taken.
+    const double f0 = 0.5 * r.squaredNorm();
+    const double slack = 32 * std::numeric_limits<double>::epsilon() *
+                         (f0 + r.norm() * (1.0 + oMa.act(fa.point(x)).norm() + oMb.act(fb.point(x + na)).norm()));
+    double alpha = 1.0, y[4];
+    bool moved = false;
+    for (int k = 0; k < 40; ++k, alpha *= 0.5) {
+      for (int i = 0; i < n; ++i) y[i] = x[i] + alpha * step[i];
+      if (0.5 * residual(y).squaredNorm() <= f0 + slack) {
+        moved = true;
+        break;
+      }
+    }
+    if (!moved) break;
+    double change = 0.0;
+    for (int i = 0; i < n; ++i) change = std::max(change, std::abs(y[i] - x[i])), x[i] = y[i];
+    if (change < 1e-15) break;
+  }
+  return {oMa.act(fa.point(x)), oMb.act(fb.point(x + na))};
+}
+
+/// Largest extent of a shape (sets the feature-detection tolerance).
+double extent(const Shape& s) {
+  return s.type == ShapeType::Cylinder ? std::max(s.size.x(), s.size.y()) : s.size.maxCoeff();
+}
+
+}  // namespace
+
+PointDistance pointToShape(const Shape& shape, const Vec3<double>& p) {
+  switch (shape.type) {
+    case ShapeType::Sphere: {
+      const double R = shape.size.x(), len = p.norm();
+      const Vec3<double> n = len > 0.0 ? Vec3<double>(p / len) : Vec3<double>::UnitZ();
+      return {len - R, R * n, n};
+    }
+    case ShapeType::Box: {
+      const Vec3<double> h = shape.size / 2;
+      const Vec3<double> clamped = p.cwiseMax(-h).cwiseMin(h);
+      const Vec3<double> out = p - clamped;
+      if (out.norm() > 0.0) return {out.norm(), clamped, out / out.norm()};
+      Eigen::Index i;
+      const double depth = (h - p.cwiseAbs()).minCoeff(&i);
+      Vec3<double> surface = p, n = Vec3<double>::Zero();
+      surface[i] = signOf(p[i]) * h[i];
+      n[i] = signOf(p[i]);
+      return {-depth, surface, n};
+    }
+    case ShapeType::Cylinder: {
+      const double R = shape.size.x(), H = shape.size.y() / 2;
+      const double rho = std::hypot(p.x(), p.y());
+      const Vec3<double> u = rho > 0.0 ? Vec3<double>(p.x() / rho, p.y() / rho, 0.0) : Vec3<double>::UnitX();
+      const double dr = rho - R, dz = std::abs(p.z()) - H, sz = signOf(p.z());
+      const Vec3<double> side(R * u.x(), R * u.y(), p.z()), cap(p.x(), p.y(), sz * H);
+      if (dr > 0.0 && dz > 0.0) {  // beyond the rim
+        const Vec3<double> rim(R * u.x(), R * u.y(), sz * H);
+        return {(p - rim).norm(), rim, (p - rim).normalized()};
+      }
+      if (dr > 0.0 || (dz <= 0.0 && dr > dz)) return {dr, side, u};
+      return {dz, cap, Vec3<double>(0.0, 0.0, sz)};
+    }
+  }
+  throw std::logic_error("pointToShape: unknown shape type");
+}
+
+std::optional<SignedDistance> polishNearestPoints(const Shape& a, const SE3<double>& oMa, const Shape& b,
+                                                  const SE3<double>& oMb, const SignedDistance& gjk) {
+  if (!(gjk.distance > 0.0) || a.type == ShapeType::Sphere || b.type == ShapeType::Sphere) return std::nullopt;
+  const Vec3<double> la = oMa.actInv(gjk.point_a), lb = oMb.actInv(gjk.point_b);
+  const std::vector<Feature> fas = featuresAt(a, la, 1e-5 * extent(a));
+  const std::vector<Feature> fbs = featuresAt(b, lb, 1e-5 * extent(b));
+  // Certificate tolerance: far below GJK's point error (~1e-7 m), far above Newton's (~1e-15 m).
+  const double certify = 1e-11 * std::max({1.0, extent(a), extent(b)});
+  std::optional<SignedDistance> best;
+  for (const Feature& fa : fas)
+    for (const Feature& fb : fbs) {
+      const auto [pa, pb] = newtonPair(fa, oMa, fb, oMb, gjk.point_a, gjk.point_b);
+      const double d = (pb - pa).norm();
+      if (!(d > 0.0) || d > gjk.distance + 1e-9 || (best && d >= best->distance)) continue;
+      const PointDistance toA = pointToShape(a, oMa.actInv(pb)), toB = pointToShape(b, oMb.actInv(pa));
+      if (!(toA.s > 0.0 && toB.s > 0.0)) continue;
+      if ((oMa.act(toA.surface) - pa).norm() > certify || (oMb.act(toB.surface) - pb).norm() > certify) continue;
+      best = SignedDistance{d, pa, pb, (pb - pa) / d};
+    }
+  return best;
+}
+
+}  // namespace marmot::constraints::detail

@@ -1,0 +1,166 @@
+// The Newton polish of GJK's nearest points (constraints/src/shape_geometry.hpp) on box and
+// cylinder pairs: hand-computed distances and points (side to side, rim to rim, cap to box face),
+// the distance's gradient in B's pose against central differences with the polish and with FCL's
+// GJK alone (the error it removes), and how often a separated pair certifies.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/narrowphase/distance.h>
+#include <random>
+
+#include "../../constraints/src/shape_geometry.hpp"
+#include "marmot/constraints/collision_model.hpp"
+
+namespace marmot::constraints {
+namespace {
+
+using Vec3d = Vec3<double>;
+
+SE3<double> pose(const Vec3d& p, const Vec3d& rpy = Vec3d::Zero()) {
+  const Mat3<double> R = (Eigen::AngleAxisd(rpy.z(), Vec3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3d::UnitY()) *
+                          Eigen::AngleAxisd(rpy.x(), Vec3d::UnitX()))
+                             .toRotationMatrix();
+  return SE3<double>(R, p);
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> fclShape(const Shape& s) {
+  if (s.type == ShapeType::Box) return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+  return std::make_shared<fcl::Cylinderd>(s.size.x(), s.size.y());
+}
+
+// FCL's GJK alone (libccd, 1e-15), as CollisionModel calls it before the polish.
+SignedDistance gjkOnly(const Shape& a, const SE3<double>& oMa, const Shape& b, const SE3<double>& oMb) {
+  auto transform = [](const SE3<double>& m) {
+    fcl::Transform3d t = fcl::Transform3d::Identity();
+    t.linear() = m.R;
+    t.translation() = m.p;
+    return t;
+  };
+  const fcl::CollisionObjectd oa(fclShape(a), transform(oMa)), ob(fclShape(b), transform(oMb));
+  fcl::DistanceResultd r;
+  fcl::distance(&oa, &ob, fcl::DistanceRequestd(true, false, 0.0, 0.0, 1e-15, fcl::GST_LIBCCD), r);
+  SignedDistance out{r.min_distance, r.nearest_points[0], r.nearest_points[1], Vec3d::Zero()};
+  out.normal = (out.point_b - out.point_a).normalized();
+  return out;
+}
+
+// The distance's derivative in B's pose (translation, then rotation about B's origin), by
+// central differences of `distance`, against what a term builds from the normal and point_b.
+double gradientError(const Shape& a, const SE3<double>& oMa, const Shape& b, const SE3<double>& oMb,
+                     const SignedDistance& d) {
+  // 1e-6: the truncation error of 1e-5 reaches 6e-6 on rim-to-rim pairs 8 mm apart (d'' ~ 1/d);
+  // the polished distances are exact to ~1e-16 m, so the rounding stays ~1e-10.
+  const double h = 1e-6;
+  double worst = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    auto moved = [&](double t) {
+      SE3<double> m = oMb;
+      if (i < 3) m.p[i] += t;
+      else
+        m.R = Eigen::AngleAxisd(t, Vec3d::Unit(i - 3)).toRotationMatrix() * oMb.R, m.p = m.R * oMb.R.transpose() * (oMb.p - oMb.p) + oMb.p;
+      return signedDistance(a, oMa, b, m).distance;
+    };
+    const double fd = (moved(h) - moved(-h)) / (2 * h);
+    const double analytic = i < 3 ? d.normal[i] : (d.point_b - oMb.p).cross(d.normal)[i - 3];
+    worst = std::max(worst, std::abs(fd - analytic));
+  }
+  return worst;
+}
+
+TEST(NearestPoints, CrossedCylindersSideToSide) {
+  // Axes along x (at z = 0) and along y (at z = 0.5): nearest points on the axes' common normal.
+  const Shape a = Shape::cylinder(0.05, 0.6), b = Shape::cylinder(0.08, 0.4);
+  const SE3<double> oMa = pose({0, 0, 0}, {0, M_PI / 2, 0}), oMb = pose({0.1, -0.05, 0.5}, {M_PI / 2, 0, 0});
+  const SignedDistance d = signedDistance(a, oMa, b, oMb);
+  EXPECT_NEAR(d.distance, 0.5 - 0.05 - 0.08, 1e-13);
+  EXPECT_LT((d.point_a - Vec3d(0.1, 0, 0.05)).norm(), 1e-12);
+  EXPECT_LT((d.point_b - Vec3d(0.1, 0, 0.42)).norm(), 1e-12);
+  EXPECT_LT((d.normal - Vec3d::UnitZ()).norm(), 1e-12);
+}
+
+TEST(NearestPoints, CoaxialDiscsRimToRimAndCapToCap) {
+  // Two coaxial discs of different radii, one above the other, tilted apart about x: rim to rim.
+  const Shape a = Shape::cylinder(0.3, 0.02), b = Shape::cylinder(0.3, 0.02);
+  // b is a copy of a shifted sideways by more than the diameter: the rims face each other.
+  const SignedDistance d = signedDistance(a, pose({0, 0, 0}), b, pose({0.7, 0, 0.05}));
+  // Nearest points: the rim points facing each other, (0.3, 0, 0.01) and (0.4, 0, 0.04).
+  EXPECT_NEAR(d.distance, std::hypot(0.1, 0.03), 1e-13);
+  EXPECT_LT((d.point_a - Vec3d(0.3, 0, 0.01)).norm(), 1e-12);
+  EXPECT_LT((d.point_b - Vec3d(0.4, 0, 0.04)).norm(), 1e-12);
+  // Stacked: cap to cap (the pair is not unique; any nearest pair has the vertical normal).
+  const SignedDistance s = signedDistance(a, pose({0, 0, 0}), b, pose({0.1, 0.05, 0.07}));
+  EXPECT_NEAR(s.distance, 0.05, 1e-13);
+  EXPECT_LT((s.normal - Vec3d::UnitZ()).norm(), 1e-12);
+}
+
+TEST(NearestPoints, CylinderRimAboveABoxFace) {
+  // A cylinder tilted 30 degrees about x above a box's top face: its lowest rim point.
+  const Shape box = Shape::box(2.0, 2.0, 0.2), cyl = Shape::cylinder(0.1, 0.4);
+  const double tilt = M_PI / 6, zc = 0.5;
+  const SignedDistance d = signedDistance(box, pose({0, 0, 0}), cyl, pose({0.2, 0.1, zc}, {tilt, 0, 0}));
+  const double lowest = zc - 0.2 * std::cos(tilt) - 0.1 * std::sin(tilt);
+  EXPECT_NEAR(d.distance, lowest - 0.1, 1e-13);
+  EXPECT_LT((d.normal - Vec3d::UnitZ()).norm(), 1e-12);
+}
+
+TEST(NearestPoints, PolishedGradientsMatchFiniteDifferencesWhereGjkDoesNot) {
+  // Random separated cylinder/cylinder and box/cylinder pairs at 1 mm .. 0.1 m (a collision
+  // margin's range). Measured (seed 7, 400 pairs): every pair certified; gradient error 5.4e-10
+  // polished (central differences' own), 6.2e-4 with GJK's points; GJK's distance up to 1.6e-8 m
+  // above the polished one.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0), size(0.03, 0.3), gap(1e-3, 0.1);
+  int certified = 0, trials = 0;
+  double worst_polished = 0.0, worst_gjk = 0.0, worst_distance_gap = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    const Shape a = i % 3 == 2 ? Shape::box(size(rng), size(rng), size(rng)) : Shape::cylinder(size(rng), 2 * size(rng));
+    const Shape b = Shape::cylinder(size(rng), 2 * size(rng));
+    const SE3<double> oMa = pose({0, 0, 0}, {U(rng) * M_PI, U(rng) * M_PI, U(rng) * M_PI});
+    const Vec3d dir = Vec3d(U(rng), U(rng), U(rng)).normalized();
+    SE3<double> oMb = pose(Vec3d::Zero(), {U(rng) * M_PI, U(rng) * M_PI, U(rng) * M_PI});
+    // Slide b along dir until it is `gap` away from a (the distance is monotone along dir once
+    // separated: bisection on the GJK distance).
+    const double target = gap(rng);
+    double lo = 0.0, hi = 2.0;
+    for (int k = 0; k < 60; ++k) {
+      oMb.p = 0.5 * (lo + hi) * dir;
+      (gjkOnly(a, oMa, b, oMb).distance > target ? hi : lo) = 0.5 * (lo + hi);
+    }
+    oMb.p = hi * dir;
+    const SignedDistance raw = gjkOnly(a, oMa, b, oMb);
+    if (!(raw.distance > 1e-4)) continue;
+    ++trials;
+    const auto polished = detail::polishNearestPoints(a, oMa, b, oMb, raw);
+    if (!polished) continue;
+    ++certified;
+    // Any pair of surface points bounds the distance from above: the polish may only lower GJK's
+    // (measured: by up to 1.6e-8 m, GJK's distance error at its 1e-15 tolerance on curved shapes).
+    EXPECT_LE(polished->distance, raw.distance + 1e-14) << "pair " << i;
+    EXPECT_GT(polished->distance, raw.distance - 1e-7) << "pair " << i;
+    worst_distance_gap = std::max(worst_distance_gap, raw.distance - polished->distance);
+    worst_polished = std::max(worst_polished, gradientError(a, oMa, b, oMb, *polished));
+    worst_gjk = std::max(worst_gjk, gradientError(a, oMa, b, oMb, raw));
+  }
+  RecordProperty("worst_polished", std::to_string(worst_polished));
+  RecordProperty("worst_gjk", std::to_string(worst_gjk));
+  std::cout << "certified " << certified << " / " << trials << ", gradient error polished " << worst_polished
+            << ", GJK alone " << worst_gjk << ", GJK distance above the polished by up to " << worst_distance_gap
+            << "\n";
+  EXPECT_GE(trials, 380);
+  EXPECT_EQ(certified, trials);
+  EXPECT_LT(worst_polished, 1e-8);
+  EXPECT_GT(worst_gjk, 1000 * worst_polished);  // what the polish is for
+}
+
+TEST(NearestPoints, LeavesOverlappingAndSpherePairsToTheirOwnMethods) {
+  const Shape a = Shape::cylinder(0.1, 0.4), s = Shape::sphere(0.1);
+  SignedDistance overlapping{-0.01, Vec3d::Zero(), Vec3d::UnitX(), Vec3d::UnitX()};
+  EXPECT_FALSE(detail::polishNearestPoints(a, pose({0, 0, 0}), a, pose({0.19, 0, 0}), overlapping));
+  const SignedDistance d = gjkOnly(a, pose({0, 0, 0}), a, pose({0.5, 0, 0}));
+  EXPECT_FALSE(detail::polishNearestPoints(a, pose({0, 0, 0}), s, pose({0.5, 0, 0}), d));
+}
+
+}  // namespace
+}  // namespace marmot::constraints
