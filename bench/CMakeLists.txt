@@ -36,3 +36,9 @@ target_link_libraries(bench_marm PRIVATE marmot::problems marmot::solvers)
 add_executable(bench_executor bench_executor.cpp)
 target_compile_options(bench_executor PRIVATE -Wall -Wextra)
 target_link_libraries(bench_executor PRIVATE marmot::executor marmot_executor_fixtures)
+
+# bench_collision: self-collision distances and Jacobians on the registry's MARM robot, FCL's GJK
+# points alone against the certified exact nearest points (docs/benchmarks.md).
+add_executable(bench_collision bench_collision.cpp)
+target_compile_options(bench_collision PRIVATE -Wall -Wextra)
+target_link_libraries(bench_collision PRIVATE marmot::problems benchmark::benchmark)

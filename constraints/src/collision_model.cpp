@@ -102,7 +102,7 @@ SignedDistance sphereDistance(const Shape& a, const SE3<double>& oMa, double r, 
 
 SignedDistance pairDistance(const Shape& a, const SE3<double>& oMa, const fcl::CollisionObjectd& fa, const Shape& b,
                             const SE3<double>& oMb, const fcl::CollisionObjectd& fb, double distance_tolerance,
-                            double penetration_tolerance) {
+                            double penetration_tolerance, bool exact_nearest_points) {
   if (b.type == ShapeType::Sphere) return sphereDistance(a, oMa, b.size.x(), oMb.p);
   if (a.type == ShapeType::Sphere) {
     SignedDistance swapped = sphereDistance(b, oMb, a.size.x(), oMa.p);
@@ -111,7 +111,8 @@ SignedDistance pairDistance(const Shape& a, const SE3<double>& oMa, const fcl::C
     return swapped;
   }
   const SignedDistance gjk = fclDistance(fa, fb, oMa.p, oMb.p, distance_tolerance, penetration_tolerance);
-  if (std::optional<SignedDistance> exact = detail::polishNearestPoints(a, oMa, b, oMb, gjk)) return *exact;
+  if (exact_nearest_points)
+    if (std::optional<SignedDistance> exact = detail::polishNearestPoints(a, oMa, b, oMb, gjk)) return *exact;
   return gjk;
 }
 
@@ -168,7 +169,7 @@ SignedDistance signedDistance(const Shape& a, const SE3<double>& oMa, const Shap
                               double distance_tolerance, double penetration_tolerance) {
   const fcl::CollisionObjectd oa(makeFclShape(a), toFcl(oMa));
   const fcl::CollisionObjectd ob(makeFclShape(b), toFcl(oMb));
-  return pairDistance(a, oMa, oa, b, oMb, ob, distance_tolerance, penetration_tolerance);
+  return pairDistance(a, oMa, oa, b, oMb, ob, distance_tolerance, penetration_tolerance, true);
 }
 
 // --- CollisionModel -------------------------------------------------------------------------------
@@ -178,7 +179,8 @@ CollisionModel::CollisionModel(Model model, std::vector<CollisionGeometry> geome
       geometries_(std::move(geometries)),
       distance_tolerance_(options.distance_tolerance),
       penetration_tolerance_(options.penetration_tolerance),
-      activation_distance_(options.activation_distance) {
+      activation_distance_(options.activation_distance),
+      exact_nearest_points_(options.exact_nearest_points) {
   if (!(activation_distance_ > 0.0))
     throw std::invalid_argument("CollisionModel: activation_distance must be positive (infinite: exact everywhere), got " +
                                 std::to_string(activation_distance_));
@@ -374,7 +376,7 @@ void computeDistances(const CollisionModel& model, CollisionData& data, ConstVec
       continue;
     }
     d = pairDistance(a.shape, data.oMg[p.first], objects[p.first], b.shape, data.oMg[p.second], objects[p.second],
-                     model.distanceTolerance(), model.penetrationTolerance());
+                     model.distanceTolerance(), model.penetrationTolerance(), model.exactNearestPoints());
     if (d.distance > cap) d.distance = cap, d.normal.setZero();
   }
 }

@@ -1,5 +1,6 @@
 #include "shape_geometry.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
@@ -83,7 +84,12 @@ std::vector<Feature> featuresAt(const Shape& shape, const Vec3<double>& p, doubl
     for (int i = 0; i < 3; ++i)
       if (std::abs(p[i]) >= h[i] - tol) at.push_back(i);
     const int n = static_cast<int>(at.size());
-    for (int mask = 1; mask < (1 << n); ++mask) {
+    // Vertices, then edges, then faces: the caller stops at the first pair that certifies.
+    std::vector<int> masks;
+    for (int bits = n; bits >= 1; --bits)
+      for (int mask = 1; mask < (1 << n); ++mask)
+        if (__builtin_popcount(mask) == bits) masks.push_back(mask);
+    for (int mask : masks) {
       Feature f{K::Vertex};
       std::vector<int> free_axes;
       bool fixed[3] = {false, false, false};
@@ -105,9 +111,9 @@ std::vector<Feature> featuresAt(const Shape& shape, const Vec3<double>& p, doubl
     const bool side = std::abs(std::hypot(p.x(), p.y()) - R) <= tol;
     const bool cap = std::abs(std::abs(p.z()) - H) <= tol;
     const Vec3<double> capCentre(0.0, 0.0, signOf(p.z()) * H);
+    if (side && cap) out.push_back(Feature{K::Rim, capCentre, Vec3<double>::UnitX(), Vec3<double>::UnitY(), R});
     if (side) out.push_back(Feature{K::Side, Vec3<double>::Zero(), Vec3<double>::UnitX(), Vec3<double>::UnitY(), R});
     if (cap) out.push_back(Feature{K::Face, capCentre});
-    if (side && cap) out.push_back(Feature{K::Rim, capCentre, Vec3<double>::UnitX(), Vec3<double>::UnitY(), R});
   }
   return out;
 }
@@ -133,14 +139,22 @@ std::pair<Vec3<double>, Vec3<double>> newtonPair(const Feature& fa, const SE3<do
     if (fa.curved()) H(0, 0) += r.dot(oMa.R * fa.curvature(x));
     if (fb.curved()) H(na, na) -= r.dot(oMb.R * fb.curvature(x + na));
     const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> g = J.transpose() * r;
-    // Newton direction with each eigenvalue replaced by its magnitude, floored: a descent
-    // direction even where the pair is not unique (parallel features) or the model is concave.
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>> eig(H);
-    const double floor = 1e-12 * std::max(1.0, eig.eigenvalues().cwiseAbs().maxCoeff());
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> step = Eigen::VectorXd::Zero(n);
-    for (int i = 0; i < n; ++i) {
-      const auto& e = eig.eigenvectors().col(i);
-      step -= e * (e.dot(g) / std::max(std::abs(eig.eigenvalues()[i]), floor));
+    // The Newton step where H is safely positive definite (the usual case near a unique pair);
+    // otherwise each eigenvalue replaced by its magnitude, floored: a descent direction even where
+    // the pair is not unique (parallel features) or the model is concave.
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1> step(n);
+    const Eigen::LLT<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>> llt(H);
+    const double diagonal = H.diagonal().cwiseAbs().maxCoeff();
+    if (llt.info() == Eigen::Success && llt.matrixLLT().diagonal().minCoeff() > 1e-6 * std::sqrt(diagonal)) {
+      step = -llt.solve(g);
+    } else {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>> eig(H);
+      const double floor = 1e-12 * std::max(1.0, eig.eigenvalues().cwiseAbs().maxCoeff());
+      step.setZero();
+      for (int i = 0; i < n; ++i) {
+        const auto& e = eig.eigenvectors().col(i);
+        step -= e * (e.dot(g) / std::max(std::abs(eig.eigenvalues()[i]), floor));
+      }
     }
     // Near the solution f changes by less than its rounding (f - f* ~ |s - s*|^2; r is a
     // difference of points ~|p| from the origin, so f is rounded at ~eps |r| |p|): allow that much,
@@ -216,18 +230,19 @@ std::optional<SignedDistance> polishNearestPoints(const Shape& a, const SE3<doub
   const std::vector<Feature> fbs = featuresAt(b, lb, 1e-5 * extent(b));
   // Certificate tolerance: far below GJK's point error (~1e-7 m), far above Newton's (~1e-15 m).
   const double certify = 1e-11 * std::max({1.0, extent(a), extent(b)});
-  std::optional<SignedDistance> best;
+  // A certified pair is a nearest pair, and all nearest pairs have the same distance: the first
+  // one found is the answer (the features come lowest-dimensional first, the cheapest Newton).
   for (const Feature& fa : fas)
     for (const Feature& fb : fbs) {
       const auto [pa, pb] = newtonPair(fa, oMa, fb, oMb, gjk.point_a, gjk.point_b);
       const double d = (pb - pa).norm();
-      if (!(d > 0.0) || d > gjk.distance + 1e-9 || (best && d >= best->distance)) continue;
+      if (!(d > 0.0) || d > gjk.distance + 1e-9) continue;
       const PointDistance toA = pointToShape(a, oMa.actInv(pb)), toB = pointToShape(b, oMb.actInv(pa));
       if (!(toA.s > 0.0 && toB.s > 0.0)) continue;
       if ((oMa.act(toA.surface) - pa).norm() > certify || (oMb.act(toB.surface) - pb).norm() > certify) continue;
-      best = SignedDistance{d, pa, pb, (pb - pa) / d};
+      return SignedDistance{d, pa, pb, (pb - pa) / d};
     }
-  return best;
+  return std::nullopt;
 }
 
 }  // namespace marmot::constraints::detail

@@ -79,6 +79,12 @@ struct CollisionOptions {
   /// relative error against finite differences was 2e-5 at 1e-12, 9e-7 at 1e-14, 3e-7 at 1e-15,
   /// with about the same cost at 1e-12 and 1e-15: ~2.5 ms per evaluation of its 624 pairs.
   double distance_tolerance = 1e-15;
+  /// Refine GJK's nearest points of separated box/cylinder pairs by Newton's method on the
+  /// surface features they lie on, keeping the result only when each point is certified as the
+  /// exact nearest point of its shape to the other. GJK's points carry errors that the normal
+  /// (pB - pA) / d divides by d: on random cylinder pairs 1 mm to 0.1 m apart the distance
+  /// gradient was wrong by up to 6e-4 without, 5e-10 with (tests/constraints/test_nearest_points).
+  bool exact_nearest_points = true;
   /// FCL EPA threshold for overlapping box/cylinder pairs: the penetration depth is accurate to
   /// about this much. Not below ~1e-7: FCL 0.7's EPA aborts the process (an assert compiled into
   /// libfcl.so) on curved shapes at tight tolerances.
@@ -106,7 +112,8 @@ struct SignedDistance {
 
 /// Signed distance between shape a at world placement oMa and shape b at oMb. Pairs with a sphere
 /// are computed in closed form (exact, penetration included); box and cylinder pairs with FCL
-/// (GJK at distance_tolerance when separated, EPA at penetration_tolerance when overlapping).
+/// (GJK at distance_tolerance when separated, then the certified Newton refinement of
+/// CollisionOptions::exact_nearest_points; EPA at penetration_tolerance when overlapping).
 SignedDistance signedDistance(const Shape& a, const SE3<double>& oMa, const Shape& b, const SE3<double>& oMb,
                               double distance_tolerance = 1e-15, double penetration_tolerance = 1e-6);
 
@@ -139,6 +146,7 @@ class CollisionModel {
   double distanceTolerance() const { return distance_tolerance_; }
   double penetrationTolerance() const { return penetration_tolerance_; }
   double activationDistance() const { return activation_distance_; }
+  bool exactNearestPoints() const { return exact_nearest_points_; }
   /// Radius of a sphere about the geometry's origin that contains it.
   double boundingRadius(int geometry) const { return bounding_radius_[geometry]; }
 
@@ -154,6 +162,7 @@ class CollisionModel {
   double distance_tolerance_ = 1e-15;
   double penetration_tolerance_ = 1e-6;
   double activation_distance_ = std::numeric_limits<double>::infinity();
+  bool exact_nearest_points_ = true;
   std::vector<double> bounding_radius_;
   std::shared_ptr<const FclShapes> fcl_shapes_;
 };
