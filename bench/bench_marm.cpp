@@ -16,6 +16,7 @@
 
 #include "comma_list.hpp"
 #include "marmot/ocp/derivative_check.hpp"
+#include "marmot/ocp/resample.hpp"
 #include "marmot/ocp/transcription.hpp"
 #include "marmot/problems/marm/marm_scenarios.hpp"
 #include "marmot/problems/marm/double_stance.hpp"
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
   std::vector<double> continuation;
   std::vector<std::string> codesign, double_codesign, scenarios;
   bool two_phase = false, double_solve = false;
+  int coarse_nodes = 0;  // --double-solve: first solve on this many intervals, resampled as the guess
   auto parameters = marmot::marm::singleStanceParameters();  // the registry's robot (co-designed links)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -95,6 +97,7 @@ int main(int argc, char** argv) {
     else if (a == "--effort-scale") settings.effort_scale = std::stod(value());
     else if (a == "--two-phase") two_phase = true;
     else if (a == "--double-solve") double_solve = true;
+    else if (a == "--coarse") coarse_nodes = std::stoi(value());
     else if (a == "--codesign") codesign = marmot::bench::splitCommaList(value());
     else if (a == "--double-codesign") double_codesign = marmot::bench::splitCommaList(value());
     else if (a == "--scenarios") scenarios = marmot::bench::splitCommaList(value());
@@ -162,6 +165,13 @@ int main(int argc, char** argv) {
     ds.posture_starts = settings.posture_starts;
     ds.self_collision = settings.self_collision;
     const auto b = marmot::marm::buildDoubleStance(parameters, ds);
+    if (coarse_nodes > 0) {
+      marmot::marm::DoubleStanceSettings coarse = ds;
+      coarse.nodes = coarse_nodes;
+      const auto c = marmot::marm::buildDoubleStance(parameters, coarse);
+      const auto r = solveRow("coarse | | | " + std::to_string(coarse_nodes), solvers.front(), *c.problem, verbose, max_time);
+      marmot::ocp::setGuessFromSolution(*b.problem, r.solution);
+    }
     std::cout << "postures: start " << b.start.effort_ratio << ", goal " << b.goal.effort_ratio << "\n"
               << "| scenario | thigh | shin | N | solver | status | cost | max violation | iterations | time (s) |\n"
                  "|---|---|---|---|---|---|---|---|---|---|\n";

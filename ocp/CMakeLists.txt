@@ -5,6 +5,7 @@ marmot_add_library(ocp
     src/dynamics_defect.cpp
     src/nodes.cpp
     src/problem.cpp
+    src/resample.cpp
     src/solution.cpp
     src/term.cpp
     src/trajectory_io.cpp
