@@ -3,7 +3,8 @@
 // and a derivative check of every term at the guess.
 //   bench_marm [--nodes N] [--solvers ceres,ipopt] [--no-collision] [--verbose] [--terms]
 //              [--thigh L --shin L] [--effort-scale S] [--max-time S] [--codesign l1,l2,...]
-//              [--double-codesign l1,l2,...] [--scenarios name1,name2,...] [--double-solve]
+//              [--double-codesign l1,l2,...] [--scenarios name1,name2,...] [--double-solve] [--coarse N0]
+// --coarse N0 sets the scenarios' coarse-to-fine guess (SingleStanceSettings::coarse_nodes; 0: none).
 // --double-solve solves the double stance for the robot of --thigh/--shin with each solver.
 // --scenarios solves registry problems (marmot solve's names) with each solver, in one run.
 #include <cstring>
@@ -16,7 +17,6 @@
 
 #include "comma_list.hpp"
 #include "marmot/ocp/derivative_check.hpp"
-#include "marmot/ocp/resample.hpp"
 #include "marmot/ocp/transcription.hpp"
 #include "marmot/problems/marm/marm_scenarios.hpp"
 #include "marmot/problems/marm/double_stance.hpp"
@@ -39,6 +39,13 @@ void printTerms(const marmot::ocp::Solution& s) {
       for (std::size_t k = 0; k < t.nodes.size(); ++k)
         if (t.nodes[k] == at) std::cout << "      tau = " << t.values[k].transpose() << "\n";
   }
+}
+
+/// The coarse solve behind a scenario's guess (SingleStanceSettings::coarse_nodes).
+void printCoarse(const marmot::marm::CoarseGuess& c) {
+  if (c.nodes == 0) return;
+  std::cout << "guess from the N = " << c.nodes << " solve: " << c.status << ", " << c.iterations << " iterations, "
+            << c.time_s << " s" << (c.used ? "" : " (not usable: the built guess kept)") << "\n";
 }
 
 /// The collision pairs within 1e-4 m of `margin` at some node of `s` (the active ones), with the
@@ -83,7 +90,6 @@ int main(int argc, char** argv) {
   std::vector<double> continuation;
   std::vector<std::string> codesign, double_codesign, scenarios;
   bool two_phase = false, double_solve = false;
-  int coarse_nodes = 0;  // --double-solve: first solve on this many intervals, resampled as the guess
   auto parameters = marmot::marm::singleStanceParameters();  // the registry's robot (co-designed links)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -97,7 +103,7 @@ int main(int argc, char** argv) {
     else if (a == "--effort-scale") settings.effort_scale = std::stod(value());
     else if (a == "--two-phase") two_phase = true;
     else if (a == "--double-solve") double_solve = true;
-    else if (a == "--coarse") coarse_nodes = std::stoi(value());
+    else if (a == "--coarse") settings.coarse_nodes = std::stoi(value());
     else if (a == "--codesign") codesign = marmot::bench::splitCommaList(value());
     else if (a == "--double-codesign") double_codesign = marmot::bench::splitCommaList(value());
     else if (a == "--scenarios") scenarios = marmot::bench::splitCommaList(value());
@@ -164,15 +170,11 @@ int main(int argc, char** argv) {
     ds.nodes = settings.nodes;
     ds.posture_starts = settings.posture_starts;
     ds.self_collision = settings.self_collision;
+    ds.coarse_nodes = settings.coarse_nodes;
     const auto b = marmot::marm::buildDoubleStance(parameters, ds);
-    if (coarse_nodes > 0) {
-      marmot::marm::DoubleStanceSettings coarse = ds;
-      coarse.nodes = coarse_nodes;
-      const auto c = marmot::marm::buildDoubleStance(parameters, coarse);
-      const auto r = solveRow("coarse | | | " + std::to_string(coarse_nodes), solvers.front(), *c.problem, verbose, max_time);
-      marmot::ocp::setGuessFromSolution(*b.problem, r.solution);
-    }
-    std::cout << "postures: start " << b.start.effort_ratio << ", goal " << b.goal.effort_ratio << "\n"
+    std::cout << "postures: start " << b.start.effort_ratio << ", goal " << b.goal.effort_ratio << "\n";
+    printCoarse(b.coarse);
+    std::cout
               << "| scenario | thigh | shin | N | solver | status | cost | max violation | iterations | time (s) |\n"
                  "|---|---|---|---|---|---|---|---|---|---|\n";
     std::ostringstream prefix;
@@ -207,6 +209,7 @@ int main(int argc, char** argv) {
   const auto built = marmot::marm::buildSingleStance(parameters, settings);
   std::cout << "start posture: effort ratio " << built.start.effort_ratio << " (worst joint " << built.start.worst_joint
             << ", " << built.start.converged << " of " << built.start.starts << " starts converged)\n";
+  printCoarse(built.coarse);
   if (two_phase) {
     auto s = settings;
     s.self_collision = false;

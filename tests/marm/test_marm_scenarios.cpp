@@ -3,8 +3,8 @@
 // every term against finite differences), then a solve on a short horizon: converged, the discrete
 // dynamics and the dumped inverse dynamics consistent with dynamics/ (tau recomputed from q, v, a
 // and the wrench; free-flyer rows below 1e-6), the report within every limit and under the 20 N m
-// budget. The double stance (marm-double-stance): its postures and terms, and the clear error the
-// registry's robot gives (it cannot lift a foot within the SIROM limits).
+// budget. The double stance (marm-double-stance): its postures and terms, a converged solve within
+// every limit, and the clear error the tile variant gives (no posture within the SIROM limits).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -107,17 +107,15 @@ TEST(ZeroGravityTransport, SolvesUnderTheTorqueBudgetWithConsistentDynamics) {
   EXPECT_TRUE(budget_row);
 }
 
-// The registry's robot (0.55 m links) cannot lift limb 2 off S1 in double stance: two latched feet
-// carry the moment about the line through them only as SIROM bending (<= 2 x 150 N m), which
-// needs the base 0.15 m nearer that line than above the centroid of the feet, and limb 2 then
-// does not reach S1 (docs/marm-codesign.md). With 0.60 m links both end postures exist.
-TEST(DoubleStance, LongerLinksReachBothSocketsWithinTheLimitsAndTheTermsAreExact) {
+// Two latched feet carry the moment about the line through them only as SIROM bending (<= 2 x
+// 150 N m), so the base must stand nearer that line than above the feet's centroid, and limb 2 must
+// still reach S1 from there: with 0.55 m links it does not (short by 0.023); the registry's
+// 0.55 m thigh / 0.60 m shin holds both end postures (docs/marm-codesign.md).
+TEST(DoubleStance, TheRegistrysRobotReachesBothSocketsWithinTheLimitsAndTheTermsAreExact) {
   DoubleStanceSettings s;
   s.nodes = 4;
   s.posture_starts = 1;
-  MarmParameters longer = singleStanceParameters();
-  longer.thigh_length = longer.shin_length = 0.60;
-  const DoubleStanceProblem built = buildDoubleStance(longer, s);
+  const DoubleStanceProblem built = buildDoubleStance(singleStanceParameters(), s);
   const DoubleStanceSetup& setup = built.setup;
   // Limb 2 moves 1.5 m, to the lattice site next to both S1 and S0; the stance feet are 1.5 m apart.
   EXPECT_NEAR((setup.goal - setup.s1).norm(), 1.5, 1e-12);
@@ -128,6 +126,7 @@ TEST(DoubleStance, LongerLinksReachBothSocketsWithinTheLimitsAndTheTermsAreExact
             << "), goal " << built.goal.effort_ratio << " (" << built.goal.worst_joint << ")\n";
   EXPECT_LT(built.start.effort_ratio, 1.0);
   EXPECT_LT(built.goal.effort_ratio, 1.0);
+  EXPECT_EQ(built.coarse.nodes, 0);  // N = 4: no coarse solve
   const ocp::Transcription nlp(*built.problem);
   const ocp::Solution guess = nlp.solution(nlp.initialPoint());
   EXPECT_LT(guess.term("stance_lock_arm_1_TCP").maxViolation(), 1e-6);
@@ -137,17 +136,39 @@ TEST(DoubleStance, LongerLinksReachBothSocketsWithinTheLimitsAndTheTermsAreExact
   expectExactDerivatives(*built.problem);
 }
 
-TEST(DoubleStance, TheRegistrysRobotSaysWhichTargetItCannotReach) {
+// marmot solve marm-double-stance: converged (Ipopt, N = 6, self-collision included: certified
+// since the exact nearest points), the dumped inverse dynamics consistent with dynamics/ for both
+// stance wrenches, and the report within every limit.
+TEST(DoubleStance, SolvesWithinEveryLimitWithConsistentDumpedDynamics) {
+  const problems::ProblemSpec& spec = problems::findProblem("marm-double-stance");
+  const problems::BuiltProblem built = spec.build({6, ""});
+  const solvers::Result r = solveRegistered(built);
+  ASSERT_EQ(r.status, solvers::Status::Converged) << r.message;
+  EXPECT_LE(r.max_violation, 1e-6);
+  const ocp::Solution traj = built.trajectory(r.solution);
   DoubleStanceSettings s;
-  s.nodes = 4;
-  s.posture_starts = 1;
+  const DoubleStanceSetup setup = doubleStanceSetup(singleStanceParameters(), s);
+  const testing::DumpedDynamics dd = testing::recomputeDumpedDynamics(*setup.model, traj, {marmTcpFrame(1), marmTcpFrame(3)});
+  EXPECT_LT(dd.tau_error, 1e-9);
+  EXPECT_LT(dd.base_residual, 1e-6);
+  const problems::TrajectoryReport report = testing::reportWritten(
+      traj, spec.name, solvers::toString(r.status), testing::temporaryPath("marmot_double_stance_test.csv"));
+  for (const problems::ReportRow& row : report.rows)
+    EXPECT_TRUE(row.within()) << row.group << " / " << row.name << ": " << row.value << " vs " << row.limit;
+  EXPECT_TRUE(report.withinLimits());
+}
+
+// With the tile on limb 2 no start posture exists for the registry's robot: the tile's 12 kg at
+// 1.3 m from the stance line adds ~150 N m to a moment the two interfaces cannot carry. The build
+// says which target the closest posture missed.
+TEST(DoubleStance, WithTheTileTheRegistrysRobotSaysWhichTargetItCannotReach) {
   try {
-    buildDoubleStance(singleStanceParameters(), s);
-    FAIL() << "a double-stance start posture exists for the 0.55 m links: update docs/marm-codesign.md";
+    problems::findProblem("marm-double-stance-tile").build({4, ""});
+    FAIL() << "a double-stance start posture with the tile exists: update docs/marm-codesign.md";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("no static posture found"), std::string::npos) << what;
-    EXPECT_NE(what.find("the closest ended with at_arm_2_TCP"), std::string::npos) << what;
+    EXPECT_NE(what.find("the closest ended with at_arm_1_TCP"), std::string::npos) << what;
   }
 }
 

@@ -107,65 +107,71 @@ DoubleStanceProblem buildDoubleStance(const MarmParameters& parameters_in, const
     mid.w = 0.5 * (out.start.w + out.goal.w);
   }
 
-  const int N = s.nodes;
-  out.problem = std::make_shared<ocp::Problem>(N);
-  ocp::Problem& p = *out.problem;
-  p.setTimeSteps(cosineTimeSteps(N, s.duration));
-  auto space = std::make_shared<ConfigurationSpace>(*m);
-  const std::vector<std::string> w_names = {"fx", "fy", "fz", "mx", "my", "mz"};
-  out.q = p.addState("q", space, m->q_names);
-  out.w1 = p.addState("w1", 6, w_names);
-  out.w3 = p.addState("w3", 6, w_names);
+  // The problem on N intervals (the scenario's, and the coarse one of its guess).
+  auto assemble = [&](int N) {
+    auto problem = std::make_shared<ocp::Problem>(N);
+    ocp::Problem& p = *problem;
+    p.setTimeSteps(cosineTimeSteps(N, s.duration));
+    auto space = std::make_shared<ConfigurationSpace>(*m);
+    const std::vector<std::string> w_names = {"fx", "fy", "fz", "mx", "my", "mz"};
+    out.q = p.addState("q", space, m->q_names);
+    out.w1 = p.addState("w1", 6, w_names);
+    out.w3 = p.addState("w3", 6, w_names);
 
-  // Guess: start -> lifted -> goal interpolated in the tangent, each interior node then moved to the
-  // closest posture with the stance feet latched and the swing TCP on its path (a straight line
-  // between the sockets, lifted by a sine).
-  Data<double> data(*m);
-  const VecX<double> zero = VecX<double>::Zero(m->nv);
-  const double lift = lifted.pose.p.z();
-  for (int k = 0; k <= N; ++k) {
-    const double u = static_cast<double>(k) / N;
-    VecX<double> qk = u <= 0.5 ? between(*m, out.start.q, mid.q, 2 * u) : between(*m, mid.q, out.goal.q, 2 * u - 1);
-    if (k > 0 && k < N) {
-      const Vec3<double> path = (1 - u) * setup.s1 + u * setup.goal + Vec3<double>(0, 0, lift * std::sin(M_PI * u));
-      try {
-        qk = closestPosture(m, {foot1, foot3, swingAt(path)}, qk, false);
-      } catch (const std::runtime_error&) {
-        // keep the interpolated posture: the optimiser moves it
+    // Guess: start -> lifted -> goal interpolated in the tangent, each interior node then moved to the
+    // closest posture with the stance feet latched and the swing TCP on its path (a straight line
+    // between the sockets, lifted by a sine).
+    Data<double> data(*m);
+    const VecX<double> zero = VecX<double>::Zero(m->nv);
+    const double lift = lifted.pose.p.z();
+    for (int k = 0; k <= N; ++k) {
+      const double u = static_cast<double>(k) / N;
+      VecX<double> qk = u <= 0.5 ? between(*m, out.start.q, mid.q, 2 * u) : between(*m, mid.q, out.goal.q, 2 * u - 1);
+      if (k > 0 && k < N) {
+        const Vec3<double> path = (1 - u) * setup.s1 + u * setup.goal + Vec3<double>(0, 0, lift * std::sin(M_PI * u));
+        try {
+          qk = closestPosture(m, {foot1, foot3, swingAt(path)}, qk, false);
+        } catch (const std::runtime_error&) {
+          // keep the interpolated posture: the optimiser moves it
+        }
       }
+      p.setInitialGuess(out.q, NodeSet::list({k}), qk);
+      // The least-effort wrenches of the postures, interpolated, corrected to balance this one.
+      const VecX<double> w = u <= 0.5 ? (1 - 2 * u) * out.start.w + 2 * u * mid.w : (2 - 2 * u) * mid.w + (2 * u - 1) * out.goal.w;
+      const ContactDynamics cd =
+          balanceContactWrenches(*m, data, qk, zero, zero, stance_frames, {w.head<6>(), w.tail<6>()});
+      p.setInitialGuess(out.w1, NodeSet::list({k}), cd.wrenches[0]);
+      p.setInitialGuess(out.w3, NodeSet::list({k}), cd.wrenches[1]);
     }
-    p.setInitialGuess(out.q, NodeSet::list({k}), qk);
-    // The least-effort wrenches of the postures, interpolated, corrected to balance this one.
-    const VecX<double> w = u <= 0.5 ? (1 - 2 * u) * out.start.w + 2 * u * mid.w : (2 - 2 * u) * mid.w + (2 * u - 1) * out.goal.w;
-    const ContactDynamics cd =
-        balanceContactWrenches(*m, data, qk, zero, zero, stance_frames, {w.head<6>(), w.tail<6>()});
-    p.setInitialGuess(out.w1, NodeSet::list({k}), cd.wrenches[0]);
-    p.setInitialGuess(out.w3, NodeSet::list({k}), cd.wrenches[1]);
-  }
 
-  const double keep = 1.0 - s.dynamic_reserve;
-  StanceTerms terms;
-  terms.stance = {foot1, foot3};
-  terms.swing_start = at_start;
-  terms.swing_goal = at_goal;
-  terms.clearance = setup.swing_clearance;
-  terms.lowest = setup.swing_lowest;
-  terms.max_tilt = s.max_tilt;
-  terms.collision_margin = s.collision_margin;
-  terms.collision = collision;
-  terms.sirom = constraints::SiromLimits{}.scaled(keep);
-  addStanceTerms(p, out.q, {out.w1, out.w3}, m, terms);
-  auto torque = std::make_shared<constraints::JointTorque>(m, StateLayout::Configuration,
-                                                           constraints::TorqueMode::QuasiStatic, stance_frames);
-  p.addConstraint("joint_torque", NodeSet::all(), {out.q, out.w1, out.w3}, torque,
-                  torque->lowerBounds(s.effort_scale * keep), torque->upperBounds(s.effort_scale * keep));
-  p.addResidual("joint_motion", NodeSet::inputs(), {out.q, out.q.next()},
-                std::make_shared<constraints::TangentStepResidual>(space, VecX<double>::Constant(m->nv, s.motion_weight)));
-  const double mg = parameters.totalMass() * s.gravity;
-  const double scale = (mg > 0 ? 1.0 / mg : 1.0) * s.wrench_weight;
-  auto regularisation = std::make_shared<constraints::VectorResidual>(VecX<double>::Constant(6, scale));
-  p.addResidual("wrench_regularisation_1", NodeSet::all(), {out.w1}, regularisation);
-  p.addResidual("wrench_regularisation_3", NodeSet::all(), {out.w3}, regularisation);
+    const double keep = 1.0 - s.dynamic_reserve;
+    StanceTerms terms;
+    terms.stance = {foot1, foot3};
+    terms.swing_start = at_start;
+    terms.swing_goal = at_goal;
+    terms.clearance = setup.swing_clearance;
+    terms.lowest = setup.swing_lowest;
+    terms.max_tilt = s.max_tilt;
+    terms.collision_margin = s.collision_margin;
+    terms.collision = collision;
+    terms.sirom = constraints::SiromLimits{}.scaled(keep);
+    addStanceTerms(p, out.q, {out.w1, out.w3}, m, terms);
+    auto torque = std::make_shared<constraints::JointTorque>(m, StateLayout::Configuration,
+                                                             constraints::TorqueMode::QuasiStatic, stance_frames);
+    p.addConstraint("joint_torque", NodeSet::all(), {out.q, out.w1, out.w3}, torque,
+                    torque->lowerBounds(s.effort_scale * keep), torque->upperBounds(s.effort_scale * keep));
+    p.addResidual("joint_motion", NodeSet::inputs(), {out.q, out.q.next()},
+                  std::make_shared<constraints::TangentStepResidual>(space, VecX<double>::Constant(m->nv, s.motion_weight)));
+    const double mg = parameters.totalMass() * s.gravity;
+    const double scale = (mg > 0 ? 1.0 / mg : 1.0) * s.wrench_weight;
+    auto regularisation = std::make_shared<constraints::VectorResidual>(VecX<double>::Constant(6, scale));
+    p.addResidual("wrench_regularisation_1", NodeSet::all(), {out.w1}, regularisation);
+    p.addResidual("wrench_regularisation_3", NodeSet::all(), {out.w3}, regularisation);
+    return problem;
+  };
+  out.problem = assemble(s.nodes);
+  if (s.coarse_nodes > 0 && s.coarse_nodes < s.nodes)
+    out.coarse = coarseToFineGuess(*out.problem, *assemble(s.coarse_nodes));
   return out;
 }
 

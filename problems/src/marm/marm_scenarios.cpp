@@ -3,8 +3,10 @@
 // Link lengths: with the prototype's default thigh 0.464 m and shin 0.456 m, no start posture of
 // the single stance meets the effort limits (the least-effort posture needs 1.21 x the URDF
 // efforts, at the tile limb's hip pitch: docs/marm-codesign.md has the sweep). The scenarios use
-// the co-designed lengths below, found by solving that posture problem over a grid of lengths:
-// the limits are never loosened, the robot is changed.
+// the co-designed lengths below, found by solving the posture problems over a grid of lengths:
+// 0.55 m / 0.55 m holds the single stance (0.862 of the efforts) but cannot lift a foot in double
+// stance; 0.55 m / 0.60 m holds both (single 0.688, double 0.389 / 0.884). The limits are never
+// loosened, the robot is changed.
 #include <cmath>
 
 #include "../builders.hpp"

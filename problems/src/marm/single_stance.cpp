@@ -77,51 +77,57 @@ SingleStanceProblem buildSingleStance(const MarmParameters& parameters_in, const
   }
 
   auto space = std::make_shared<ConfigurationSpace>(*m);
-  out.problem = std::make_shared<ocp::Problem>(s.nodes);
-  ocp::Problem& p = *out.problem;
-  const int N = s.nodes;
-  p.setTimeSteps(cosineTimeSteps(N, s.duration));
-  std::vector<std::string> w_names = {"fx", "fy", "fz", "mx", "my", "mz"};
-  out.q = p.addState("q", space, m->q_names);
-  out.w = p.addState("w", 6, w_names);
+  // The problem on N intervals (the scenario's, and the coarse one of its guess).
+  auto assemble = [&](int N) {
+    auto problem = std::make_shared<ocp::Problem>(N);
+    ocp::Problem& p = *problem;
+    p.setTimeSteps(cosineTimeSteps(N, s.duration));
+    std::vector<std::string> w_names = {"fx", "fy", "fz", "mx", "my", "mz"};
+    out.q = p.addState("q", space, m->q_names);
+    out.w = p.addState("w", 6, w_names);
 
-  // Initial guess: the start posture pivoted about S0, the stance distal yaw turning with it (its
-  // sign chosen by forward kinematics so the stance TCP keeps its orientation).
-  const Joint& distal = m->joints[m->jointIndex(marmJointName(1, jointsPerLimb(parameters.variant)))];
-  Data<double> data(*m);
-  const double mg = parameters.totalMass() * s.gravity;
-  const VecX<double> lift_step = difference(*m, q_start, lifted.q);
-  for (int k = 0; k <= N; ++k) {
-    const VecX<double> posture = integrate(*m, q_start, VecX<double>(std::sin(M_PI * k / N) * lift_step));
-    const VecX<double> qk = pivotedPosture(*m, data, posture, out.s0, yaw * k / N, distal, stance.frame, at_s0);
-    p.setInitialGuess(out.q, NodeSet::list({k}), qk);
-    // The wrench that balances the base in this posture (unique in single stance).
-    const VecX<double> zero = VecX<double>::Zero(m->nv);
-    p.setInitialGuess(out.w, NodeSet::list({k}),
-                      balanceContactWrenches(*m, data, qk, zero, zero, {stance.frame}).wrenches[0]);
-  }
+    // Initial guess: the start posture pivoted about S0, the stance distal yaw turning with it (its
+    // sign chosen by forward kinematics so the stance TCP keeps its orientation).
+    const Joint& distal = m->joints[m->jointIndex(marmJointName(1, jointsPerLimb(parameters.variant)))];
+    Data<double> data(*m);
+    const double mg = parameters.totalMass() * s.gravity;
+    const VecX<double> lift_step = difference(*m, q_start, lifted.q);
+    for (int k = 0; k <= N; ++k) {
+      const VecX<double> posture = integrate(*m, q_start, VecX<double>(std::sin(M_PI * k / N) * lift_step));
+      const VecX<double> qk = pivotedPosture(*m, data, posture, out.s0, yaw * k / N, distal, stance.frame, at_s0);
+      p.setInitialGuess(out.q, NodeSet::list({k}), qk);
+      // The wrench that balances the base in this posture (unique in single stance).
+      const VecX<double> zero = VecX<double>::Zero(m->nv);
+      p.setInitialGuess(out.w, NodeSet::list({k}),
+                        balanceContactWrenches(*m, data, qk, zero, zero, {stance.frame}).wrenches[0]);
+    }
 
-  const double keep = 1.0 - s.dynamic_reserve;
-  StanceTerms terms;
-  terms.stance = {stance};
-  terms.swing_start = on_s1;
-  terms.swing_goal = {on_s1.frame, at_s2, on_s1.mode};
-  terms.clearance = s.clearance;
-  terms.max_tilt = s.max_tilt;
-  terms.collision_margin = s.collision_margin;
-  terms.collision = collision;
-  terms.sirom = constraints::SiromLimits{}.scaled(keep);
-  addStanceTerms(p, out.q, {out.w}, m, terms);
-  auto torque = std::make_shared<constraints::JointTorque>(m, StateLayout::Configuration,
-                                                           constraints::TorqueMode::QuasiStatic,
-                                                           std::vector<std::string>{stance.frame});
-  p.addConstraint("joint_torque", NodeSet::all(), {out.q, out.w}, torque, torque->lowerBounds(s.effort_scale * keep),
-                  torque->upperBounds(s.effort_scale * keep));
-  p.addResidual("joint_motion", NodeSet::inputs(), {out.q, out.q.next()},
-                std::make_shared<constraints::TangentStepResidual>(space, VecX<double>::Constant(m->nv, s.motion_weight)));
-  const double scale = mg > 0 ? 1.0 / mg : 1.0;
-  p.addResidual("wrench_regularisation", NodeSet::all(), {out.w},
-                std::make_shared<constraints::VectorResidual>(VecX<double>::Constant(6, scale * s.wrench_weight)));
+    const double keep = 1.0 - s.dynamic_reserve;
+    StanceTerms terms;
+    terms.stance = {stance};
+    terms.swing_start = on_s1;
+    terms.swing_goal = {on_s1.frame, at_s2, on_s1.mode};
+    terms.clearance = s.clearance;
+    terms.max_tilt = s.max_tilt;
+    terms.collision_margin = s.collision_margin;
+    terms.collision = collision;
+    terms.sirom = constraints::SiromLimits{}.scaled(keep);
+    addStanceTerms(p, out.q, {out.w}, m, terms);
+    auto torque = std::make_shared<constraints::JointTorque>(m, StateLayout::Configuration,
+                                                             constraints::TorqueMode::QuasiStatic,
+                                                             std::vector<std::string>{stance.frame});
+    p.addConstraint("joint_torque", NodeSet::all(), {out.q, out.w}, torque, torque->lowerBounds(s.effort_scale * keep),
+                    torque->upperBounds(s.effort_scale * keep));
+    p.addResidual("joint_motion", NodeSet::inputs(), {out.q, out.q.next()},
+                  std::make_shared<constraints::TangentStepResidual>(space, VecX<double>::Constant(m->nv, s.motion_weight)));
+    const double scale = mg > 0 ? 1.0 / mg : 1.0;
+    p.addResidual("wrench_regularisation", NodeSet::all(), {out.w},
+                  std::make_shared<constraints::VectorResidual>(VecX<double>::Constant(6, scale * s.wrench_weight)));
+    return problem;
+  };
+  out.problem = assemble(s.nodes);
+  if (s.coarse_nodes > 0 && s.coarse_nodes < s.nodes)
+    out.coarse = coarseToFineGuess(*out.problem, *assemble(s.coarse_nodes));
   return out;
 }
 

@@ -16,6 +16,7 @@
 #include "marmot/dynamics/urdf.hpp"
 #include "marmot/problems/marm/marm_posture.hpp"
 #include "marmot/problems/marm/marm_urdf.hpp"
+#include "marmot/ocp/resample.hpp"
 #include "marmot/solvers/solver.hpp"
 
 namespace marmot::marm::detail {
@@ -329,6 +330,13 @@ void addStanceTerms(ocp::Problem& p, ocp::VariableRef q, const std::vector<ocp::
                   constraints::FrameTilt::lowerBounds(t.max_tilt), constraints::FrameTilt::upperBounds());
   if (t.collision)
     constraints::addSelfCollisionConstraint(p, "self_collision", NodeSet::all(), q, t.collision, t.collision_margin);
+}
+
+CoarseGuess coarseToFineGuess(ocp::Problem& fine, const ocp::Problem& coarse) {
+  const solvers::Result r = solvers::makeSolver("ipopt")->solve(coarse, solvers::Options{});
+  CoarseGuess out{coarse.N(), r.usable(), solvers::toString(r.status), r.iterations, r.time_s};
+  if (out.used) ocp::setGuessFromSolution(fine, r.solution);
+  return out;
 }
 
 }  // namespace marmot::marm::detail

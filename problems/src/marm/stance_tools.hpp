@@ -112,6 +112,11 @@ VecX<double> pivotedPosture(const Model& model, Data<double>& data, const VecX<d
                             const Vec3<double>& pivot, double yaw, const Joint& distal, const std::string& stance_frame,
                             const SE3<double>& stance_pose);
 
+/// Solves `coarse` (the same scenario on fewer intervals) with Ipopt and, if its answer is usable,
+/// makes it, resampled (ocp::setGuessFromSolution), the guess of `fine`; otherwise `fine` keeps
+/// its guess. Returns what happened.
+CoarseGuess coarseToFineGuess(ocp::Problem& fine, const ocp::Problem& coarse);
+
 /// The kinematic and load limits every stance scenario puts on its nodes.
 struct StanceTerms {
   std::vector<TcpTarget> stance;  ///< latched feet (full pose), on every node

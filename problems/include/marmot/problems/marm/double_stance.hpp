@@ -42,6 +42,9 @@ struct DoubleStanceSettings {
   unsigned posture_seed = 1;
   double duration = 8.0;          ///< s, cosine time law
   double dynamic_reserve = 0.03;  ///< share of the effort and SIROM limits kept for inertial terms
+  /// As SingleStanceSettings::coarse_nodes. From the interpolated guess alone Ipopt ends at its
+  /// iteration limit at N = 12 and 30 (0.55 / 0.60 m); through N = 6 it converges (97 + 92 its).
+  int coarse_nodes = 6;
 };
 
 struct DoubleStanceSetup {
@@ -60,11 +63,12 @@ struct DoubleStanceProblem {
   DoubleStanceSetup setup;
   ocp::VariableRef q, w1, w3;
   StartPosture start, goal;  ///< least-effort postures at the start and goal (their effort ratios)
+  CoarseGuess coarse;        ///< the coarse solve behind the guess, if any
 };
 
 /// Builds the scenario for the robot of `parameters` (its tile, if any, is moved to limb 2 when
 /// settings.tile, removed otherwise). The guess interpolates the least-effort start, lifted and
-/// goal postures. Throws std::invalid_argument for bad settings, std::runtime_error when no start or
+/// goal postures; then, with settings.coarse_nodes, the coarse solution resampled replaces it. Throws std::invalid_argument for bad settings, std::runtime_error when no start or
 /// goal posture exists (the geometry cannot reach).
 DoubleStanceProblem buildDoubleStance(const MarmParameters& parameters, const DoubleStanceSettings& settings);
 

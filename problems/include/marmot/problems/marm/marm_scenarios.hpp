@@ -6,7 +6,7 @@
 namespace marmot::marm {
 
 constexpr double kCodesignedThigh = 0.55;  ///< m, hip pitch to knee pitch axis
-constexpr double kCodesignedShin = 0.55;   ///< m, knee pitch to wrist pitch axis
+constexpr double kCodesignedShin = 0.60;   ///< m, knee pitch to wrist pitch axis
 
 /// MarmParameters::preset(Final) with the co-designed thigh and shin.
 MarmParameters singleStanceParameters();

@@ -47,6 +47,20 @@ struct SingleStanceSettings {
   /// Share of the effort and SIROM limits kept free for the inertial terms of the executed motion:
   /// the quasi-static plan holds (1 - reserve) x limits, the dumped inverse dynamics the limits.
   double dynamic_reserve = 0.03;
+  /// Coarse-to-fine guess: when 0 < coarse_nodes < nodes, the same scenario on coarse_nodes
+  /// intervals is solved first (Ipopt) and its answer, resampled, is the guess (CoarseGuess). The
+  /// pivoted guess alone is far from the optimum on fine grids: N = 30, robot 0.55 / 0.60 m,
+  /// Ipopt 338 iterations (224 s) from it against 105 + 86 (16 + 60 s) through N = 6.
+  int coarse_nodes = 6;
+};
+
+/// What the coarse-to-fine guess of a stance scenario did.
+struct CoarseGuess {
+  int nodes = 0;            ///< intervals of the coarse problem (0: none solved)
+  bool used = false;        ///< its answer was usable and became the guess
+  std::string status;       ///< solvers::toString of its status
+  int iterations = 0;
+  double time_s = 0.0;
 };
 
 /// The start posture of least effort: limb 1 on S0, limb 2 on S1, base balanced by the stance
@@ -68,6 +82,7 @@ struct SingleStanceProblem {
   ocp::VariableRef q, w;
   Vec3<double> s0, s1, s2;  ///< socket positions (world)
   StartPosture start;       ///< the posture the guess pivots (its effort ratio says if limits can hold)
+  CoarseGuess coarse;       ///< the coarse solve behind the guess, if any
 };
 
 /// The robot (tile on limb 3), its collision model and the sockets, without any solve: what a
@@ -90,7 +105,8 @@ std::vector<problems::ReportRow> singleStanceReport(const SingleStanceSetup& set
 
 /// Builds the scenario for the robot of `parameters` (its tile is put on limb 3). The initial guess
 /// pivots the start posture about S0 by the yaw that carries S1 to S2, compensated by the stance
-/// limb's distal yaw. Throws std::invalid_argument for bad settings.
+/// limb's distal yaw; then, with settings.coarse_nodes, the coarse solution resampled replaces it.
+/// Throws std::invalid_argument for bad settings.
 SingleStanceProblem buildSingleStance(const MarmParameters& parameters, const SingleStanceSettings& settings);
 
 }  // namespace marmot::marm
