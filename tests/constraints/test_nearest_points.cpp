@@ -56,10 +56,11 @@ double gradientError(const Shape& a, const SE3<double>& oMa, const Shape& b, con
   double worst = 0.0;
   for (int i = 0; i < 6; ++i) {
     auto moved = [&](double t) {
-      SE3<double> m = oMb;
-      if (i < 3) m.p[i] += t;
+      SE3<double> m = oMb;  // translated, or rotated about its own origin (world axes)
+      if (i < 3)
+        m.p[i] += t;
       else
-        m.R = Eigen::AngleAxisd(t, Vec3d::Unit(i - 3)).toRotationMatrix() * oMb.R, m.p = m.R * oMb.R.transpose() * (oMb.p - oMb.p) + oMb.p;
+        m.R = Eigen::AngleAxisd(t, Vec3d::Unit(i - 3)).toRotationMatrix() * oMb.R;
       return signedDistance(a, oMa, b, m).distance;
     };
     const double fd = (moved(h) - moved(-h)) / (2 * h);
