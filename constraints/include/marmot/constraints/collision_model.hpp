@@ -75,9 +75,10 @@ struct CollisionOptions {
   std::vector<std::pair<std::string, std::string>> excluded_link_pairs;
   /// FCL GJK stopping threshold for separated box/cylinder pairs (FCL's distance_tolerance). At
   /// FCL's default, 1e-6, distance errors of up to ~3e-5 m were measured on cylinders. The nearest
-  /// points (hence the Jacobian) converge more slowly than the distance: on anymal, the Jacobian's
-  /// relative error against finite differences was 2e-5 at 1e-12, 9e-7 at 1e-14, 3e-7 at 1e-15,
-  /// with about the same cost at 1e-12 and 1e-15: ~2.5 ms per evaluation of its 624 pairs.
+  /// points (hence the Jacobian) converge more slowly than the distance: on anymal, with GJK's
+  /// points alone, the Jacobian's relative error against finite differences was 2e-5 at 1e-12,
+  /// 9e-7 at 1e-14, 3e-7 at 1e-15, with about the same cost at 1e-12 and 1e-15: ~2.5 ms per
+  /// evaluation of its 624 pairs. exact_nearest_points (below) removes that error where it certifies.
   double distance_tolerance = 1e-15;
   /// Refine GJK's nearest points of separated box/cylinder pairs by Newton's method on the
   /// surface features they lie on, keeping the result only when each point is certified as the
