@@ -20,6 +20,17 @@ struct Feature {
   enum class Kind { Vertex, Edge, Face, Rim, Side } kind;
   Vec3<double> o = Vec3<double>::Zero(), u = Vec3<double>::UnitX(), v = Vec3<double>::UnitY();
   double r = 0.0;
+  /// Bounds of the parameters on the shape (a box around a cap's disc; none for angles).
+  double lo[2] = {-kUnbounded, -kUnbounded}, hi[2] = {kUnbounded, kUnbounded};
+  static constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
+  /// True when s is farther than `slack` outside the bounds: Newton is heading for a point of the
+  /// feature's unbounded extension, which cannot certify.
+  bool outside(const double* s, double slack) const {
+    for (int i = 0; i < dim(); ++i)
+      if (s[i] < lo[i] - slack || s[i] > hi[i] + slack) return true;
+    return false;
+  }
 
   int dim() const {
     switch (kind) {
@@ -104,6 +115,7 @@ std::vector<Feature> featuresAt(const Shape& shape, const Vec3<double>& p, doubl
       if (free_axes.size() == 1) f.kind = K::Edge, f.u = Vec3<double>::Unit(free_axes[0]);
       if (free_axes.size() == 2)
         f.kind = K::Face, f.u = Vec3<double>::Unit(free_axes[0]), f.v = Vec3<double>::Unit(free_axes[1]);
+      for (std::size_t i = 0; i < free_axes.size(); ++i) f.lo[i] = -h[free_axes[i]], f.hi[i] = h[free_axes[i]];
       out.push_back(f);
     }
   } else if (shape.type == ShapeType::Cylinder) {
@@ -112,18 +124,32 @@ std::vector<Feature> featuresAt(const Shape& shape, const Vec3<double>& p, doubl
     const bool cap = std::abs(std::abs(p.z()) - H) <= tol;
     const Vec3<double> capCentre(0.0, 0.0, signOf(p.z()) * H);
     if (side && cap) out.push_back(Feature{K::Rim, capCentre, Vec3<double>::UnitX(), Vec3<double>::UnitY(), R});
-    if (side) out.push_back(Feature{K::Side, Vec3<double>::Zero(), Vec3<double>::UnitX(), Vec3<double>::UnitY(), R});
-    if (cap) out.push_back(Feature{K::Face, capCentre});
+    if (side) {
+      Feature f{K::Side, Vec3<double>::Zero(), Vec3<double>::UnitX(), Vec3<double>::UnitY(), R};
+      f.lo[1] = -H, f.hi[1] = H;  // s0 is the angle
+      out.push_back(f);
+    }
+    if (cap) {
+      Feature f{K::Face, capCentre};
+      f.lo[0] = f.lo[1] = -R, f.hi[0] = f.hi[1] = R;
+      out.push_back(f);
+    }
   }
   return out;
 }
 
+/// Largest extent of a shape (sets the feature-detection tolerance).
+double extent(const Shape& s) {
+  return s.type == ShapeType::Cylinder ? std::max(s.size.x(), s.size.y()) : s.size.maxCoeff();
+}
+
 /// Minimises |oMa pa(s) - oMb pb(t)|^2 / 2 over (s, t) from the parameters of the given points:
 /// Newton with exact second derivatives, eigenvalue-clipped (the pair need not be unique) and a
-/// backtracking line search. Returns the two world points.
-std::pair<Vec3<double>, Vec3<double>> newtonPair(const Feature& fa, const SE3<double>& oMa, const Feature& fb,
-                                                 const SE3<double>& oMb, const Vec3<double>& pa0,
-                                                 const Vec3<double>& pb0) {
+/// backtracking line search; stops early when the parameters leave the features (by 10 % of the
+/// shapes' extents). Returns the two world points.
+std::pair<Vec3<double>, Vec3<double>> newtonPair(const Feature& fa, const SE3<double>& oMa, double extent_a,
+                                                 const Feature& fb, const SE3<double>& oMb, double extent_b,
+                                                 const Vec3<double>& pa0, const Vec3<double>& pb0) {
   const int na = fa.dim(), nb = fb.dim(), n = na + nb;
   double x[4] = {0, 0, 0, 0};
   fa.initial(oMa.actInv(pa0), x);
@@ -175,14 +201,11 @@ std::pair<Vec3<double>, Vec3<double>> newtonPair(const Feature& fa, const SE3<do
     double change = 0.0;
     for (int i = 0; i < n; ++i) change = std::max(change, std::abs(y[i] - x[i])), x[i] = y[i];
     if (change < 1e-15) break;
+    if (fa.outside(x, 0.1 * extent_a) || fb.outside(x + na, 0.1 * extent_b)) break;
   }
   return {oMa.act(fa.point(x)), oMb.act(fb.point(x + na))};
 }
 
-/// Largest extent of a shape (sets the feature-detection tolerance).
-double extent(const Shape& s) {
-  return s.type == ShapeType::Cylinder ? std::max(s.size.x(), s.size.y()) : s.size.maxCoeff();
-}
 
 }  // namespace
 
@@ -234,7 +257,7 @@ std::optional<SignedDistance> polishNearestPoints(const Shape& a, const SE3<doub
   // one found is the answer (the features come lowest-dimensional first, the cheapest Newton).
   for (const Feature& fa : fas)
     for (const Feature& fb : fbs) {
-      const auto [pa, pb] = newtonPair(fa, oMa, fb, oMb, gjk.point_a, gjk.point_b);
+      const auto [pa, pb] = newtonPair(fa, oMa, extent(a), fb, oMb, extent(b), gjk.point_a, gjk.point_b);
       const double d = (pb - pa).norm();
       if (!(d > 0.0) || d > gjk.distance + 1e-9) continue;
       const PointDistance toA = pointToShape(a, oMa.actInv(pb)), toB = pointToShape(b, oMb.actInv(pa));
