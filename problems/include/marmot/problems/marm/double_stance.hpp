@@ -40,7 +40,12 @@ struct DoubleStanceSettings {
   double effort_scale = 1.0;      ///< as in SingleStanceSettings (motor sizing only)
   int posture_starts = 6;         ///< starts of each least-effort posture search (free-limb draws)
   unsigned posture_seed = 1;
-  double duration = 8.0;          ///< s, cosine time law
+  /// s, cosine time law (ours: the paper gives none). The plan is quasi-static, so the path does not
+  /// depend on it, but the inertial terms of the executed motion scale with 1 / duration^2: at 8 s
+  /// (the single stance's step) the N = 30 path's dumped inverse dynamics exceeded the 3 % reserve
+  /// (SIROM bending 152.6 / 150 N m, arm_1_joint_3 200.15 / 200, arm_3_joint_4 101.96 / 100);
+  /// at 12 s they are (8/12)^2 of that.
+  double duration = 12.0;
   double dynamic_reserve = 0.03;  ///< share of the effort and SIROM limits kept for inertial terms
   /// As SingleStanceSettings::coarse_nodes. From the interpolated guess alone Ipopt ends at its
   /// iteration limit at N = 12 and 30 (0.55 / 0.60 m); through N = 6 it converges (97 + 92 its).
