@@ -108,7 +108,7 @@ DoubleStanceProblem buildDoubleStance(const MarmParameters& parameters_in, const
   }
 
   // The problem on N intervals (the scenario's, and the coarse one of its guess).
-  auto assemble = [&](int N) {
+  auto assemble = [&](int N, bool with_guess) {
     auto problem = std::make_shared<ocp::Problem>(N);
     ocp::Problem& p = *problem;
     p.setTimeSteps(cosineTimeSteps(N, s.duration));
@@ -124,7 +124,7 @@ DoubleStanceProblem buildDoubleStance(const MarmParameters& parameters_in, const
     Data<double> data(*m);
     const VecX<double> zero = VecX<double>::Zero(m->nv);
     const double lift = lifted.pose.p.z();
-    for (int k = 0; k <= N; ++k) {
+    for (int k = 0; with_guess && k <= N; ++k) {
       const double u = static_cast<double>(k) / N;
       VecX<double> qk = u <= 0.5 ? between(*m, out.start.q, mid.q, 2 * u) : between(*m, mid.q, out.goal.q, 2 * u - 1);
       if (k > 0 && k < N) {
@@ -169,9 +169,7 @@ DoubleStanceProblem buildDoubleStance(const MarmParameters& parameters_in, const
     p.addResidual("wrench_regularisation_3", NodeSet::all(), {out.w3}, regularisation);
     return problem;
   };
-  out.problem = assemble(s.nodes);
-  if (s.coarse_nodes > 0 && s.coarse_nodes < s.nodes)
-    out.coarse = coarseToFineGuess(*out.problem, *assemble(s.coarse_nodes));
+  out.problem = assembleCoarseToFine(assemble, s.nodes, s.coarse_nodes, out.coarse);
   return out;
 }
 

@@ -78,7 +78,7 @@ SingleStanceProblem buildSingleStance(const MarmParameters& parameters_in, const
 
   auto space = std::make_shared<ConfigurationSpace>(*m);
   // The problem on N intervals (the scenario's, and the coarse one of its guess).
-  auto assemble = [&](int N) {
+  auto assemble = [&](int N, bool with_guess) {
     auto problem = std::make_shared<ocp::Problem>(N);
     ocp::Problem& p = *problem;
     p.setTimeSteps(cosineTimeSteps(N, s.duration));
@@ -92,7 +92,7 @@ SingleStanceProblem buildSingleStance(const MarmParameters& parameters_in, const
     Data<double> data(*m);
     const double mg = parameters.totalMass() * s.gravity;
     const VecX<double> lift_step = difference(*m, q_start, lifted.q);
-    for (int k = 0; k <= N; ++k) {
+    for (int k = 0; with_guess && k <= N; ++k) {
       const VecX<double> posture = integrate(*m, q_start, VecX<double>(std::sin(M_PI * k / N) * lift_step));
       const VecX<double> qk = pivotedPosture(*m, data, posture, out.s0, yaw * k / N, distal, stance.frame, at_s0);
       p.setInitialGuess(out.q, NodeSet::list({k}), qk);
@@ -125,9 +125,7 @@ SingleStanceProblem buildSingleStance(const MarmParameters& parameters_in, const
                   std::make_shared<constraints::VectorResidual>(VecX<double>::Constant(6, scale * s.wrench_weight)));
     return problem;
   };
-  out.problem = assemble(s.nodes);
-  if (s.coarse_nodes > 0 && s.coarse_nodes < s.nodes)
-    out.coarse = coarseToFineGuess(*out.problem, *assemble(s.coarse_nodes));
+  out.problem = assembleCoarseToFine(assemble, s.nodes, s.coarse_nodes, out.coarse);
   return out;
 }
 

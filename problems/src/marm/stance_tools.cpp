@@ -332,11 +332,16 @@ void addStanceTerms(ocp::Problem& p, ocp::VariableRef q, const std::vector<ocp::
     constraints::addSelfCollisionConstraint(p, "self_collision", NodeSet::all(), q, t.collision, t.collision_margin);
 }
 
-CoarseGuess coarseToFineGuess(ocp::Problem& fine, const ocp::Problem& coarse) {
-  const solvers::Result r = solvers::makeSolver("ipopt")->solve(coarse, solvers::Options{});
-  CoarseGuess out{coarse.N(), r.usable(), solvers::toString(r.status), r.iterations, r.time_s};
-  if (out.used) ocp::setGuessFromSolution(fine, r.solution);
-  return out;
+std::shared_ptr<ocp::Problem> assembleCoarseToFine(const AssembleStance& assemble, int nodes, int coarse_nodes,
+                                                   CoarseGuess& record) {
+  record = CoarseGuess{};
+  if (!(coarse_nodes > 0 && coarse_nodes < nodes)) return assemble(nodes, true);
+  const solvers::Result r = solvers::makeSolver("ipopt")->solve(*assemble(coarse_nodes, true), solvers::Options{});
+  record = CoarseGuess{coarse_nodes, r.usable(), solvers::toString(r.status), r.iterations, r.time_s};
+  if (!record.used) return assemble(nodes, true);
+  std::shared_ptr<ocp::Problem> fine = assemble(nodes, false);
+  ocp::setGuessFromSolution(*fine, r.solution);
+  return fine;
 }
 
 }  // namespace marmot::marm::detail

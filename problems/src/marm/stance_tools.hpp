@@ -4,6 +4,7 @@
 // search, and the pivoted guess of a single stance. Internal to problems/.
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -112,10 +113,16 @@ VecX<double> pivotedPosture(const Model& model, Data<double>& data, const VecX<d
                             const Vec3<double>& pivot, double yaw, const Joint& distal, const std::string& stance_frame,
                             const SE3<double>& stance_pose);
 
-/// Solves `coarse` (the same scenario on fewer intervals) with Ipopt and, if its answer is usable,
-/// makes it, resampled (ocp::setGuessFromSolution), the guess of `fine`; otherwise `fine` keeps
-/// its guess. Returns what happened.
-CoarseGuess coarseToFineGuess(ocp::Problem& fine, const ocp::Problem& coarse);
+/// A stance scenario's problem on `nodes` intervals, with its built guess when `with_guess` (else
+/// the caller sets the guess).
+using AssembleStance = std::function<std::shared_ptr<ocp::Problem>(int nodes, bool with_guess)>;
+
+/// The scenario on `nodes` intervals. When 0 < coarse_nodes < nodes it is first assembled on
+/// coarse_nodes and solved with Ipopt; if that answer is usable it becomes, resampled
+/// (ocp::setGuessFromSolution), the guess of the fine problem, whose own guess is then not built
+/// (the double stance's costs a posture solve per node). `record` says what happened.
+std::shared_ptr<ocp::Problem> assembleCoarseToFine(const AssembleStance& assemble, int nodes, int coarse_nodes,
+                                                   CoarseGuess& record);
 
 /// The kinematic and load limits every stance scenario puts on its nodes.
 struct StanceTerms {
