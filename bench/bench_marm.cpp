@@ -4,6 +4,8 @@
 //   bench_marm [--nodes N] [--solvers ceres,ipopt] [--no-collision] [--verbose] [--terms]
 //              [--thigh L --shin L] [--effort-scale S] [--max-time S] [--codesign l1,l2,...]
 //              [--double-codesign l1,l2,...] [--scenarios name1,name2,...] [--double-solve] [--coarse N0]
+//              [--debug] [--ceres key=value,...]
+// --ceres sets CeresSettings (e.g. penalty_growth=3,violation_decrease=0.5); --debug: verbosity 2.
 // --coarse N0 sets the scenarios' coarse-to-fine guess (SingleStanceSettings::coarse_nodes; 0: none).
 // --double-solve solves the double stance for the robot of --thigh/--shin with each solver.
 // --scenarios solves registry problems (marmot solve's names) with each solver, in one run.
@@ -15,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "ceres_settings.hpp"
 #include "comma_list.hpp"
 #include "marmot/ocp/derivative_check.hpp"
 #include "marmot/ocp/transcription.hpp"
@@ -22,6 +25,8 @@
 #include "marmot/problems/marm/double_stance.hpp"
 #include "marmot/problems/marm/single_stance.hpp"
 #include "marmot/problems/problem_spec.hpp"
+#include "marmot/solvers/backends.hpp"
+#include "marmot/solvers/ceres_solver.hpp"
 #include "marmot/solvers/solver.hpp"
 
 namespace {
@@ -65,15 +70,26 @@ void printNearPairs(const marmot::constraints::CollisionModel& collision, const 
     if (!lines[i].empty()) std::cout << "    near pair " << collision.describePair(i) << " at" << lines[i] << "\n";
 }
 
+/// The bench's solver choices: CeresSettings from --ceres "key=value,..." and the log's verbosity.
+struct SolverChoice {
+  marmot::solvers::CeresSettings ceres;
+  int verbosity = 0;  ///< --verbose: 1, --debug: 2 (the Ceres outer loop's internals)
+
+  std::unique_ptr<marmot::solvers::Solver> make(const std::string& name) const {
+    return name == "ceres" ? marmot::solvers::makeCeresSolver(ceres) : marmot::solvers::makeSolver(name);
+  }
+};
+
 /// Solves `problem` with `solver` (the bench's options) and prints one table row:
 /// "| <prefix> | solver | status | cost | max violation | iterations | time (s) |" (verbose: the
 /// iteration log before it and the solver's message after it).
 marmot::solvers::Result solveRow(const std::string& prefix, const std::string& solver,
-                                 const marmot::ocp::Problem& problem, bool verbose, double max_time) {
+                                 const marmot::ocp::Problem& problem, const SolverChoice& choice, double max_time) {
+  const bool verbose = choice.verbosity > 0;
   marmot::solvers::Options options;
-  options.verbosity = verbose ? 1 : 0;
+  options.verbosity = choice.verbosity;
   options.max_time_s = max_time;
-  const auto r = marmot::solvers::makeSolver(solver)->solve(problem, options);
+  const auto r = choice.make(solver)->solve(problem, options);
   std::cout << "| " << prefix << " | " << r.solver << " | " << marmot::solvers::toString(r.status) << " | " << r.cost
             << " | " << r.max_violation << " | " << r.iterations << " | " << r.time_s << " |" << std::endl;
   if (verbose) std::cout << "  (" << r.solver << ": " << r.message << ")" << std::endl;
@@ -86,6 +102,7 @@ int main(int argc, char** argv) {
   marmot::marm::SingleStanceSettings settings;
   std::vector<std::string> solvers = {"ceres", "ipopt"};
   bool verbose = false, terms = false;
+  SolverChoice choice;
   double max_time = 600;
   std::vector<double> continuation;
   std::vector<std::string> codesign, double_codesign, scenarios;
@@ -97,7 +114,9 @@ int main(int argc, char** argv) {
     if (a == "--nodes") settings.nodes = std::stoi(value());
     else if (a == "--solvers") solvers = marmot::bench::splitCommaList(value());
     else if (a == "--no-collision") settings.self_collision = false;
-    else if (a == "--verbose") verbose = true;
+    else if (a == "--verbose") verbose = true, choice.verbosity = std::max(choice.verbosity, 1);
+    else if (a == "--debug") verbose = true, choice.verbosity = 2;
+    else if (a == "--ceres") marmot::bench::parseCeresSettings(value(), choice.ceres);
     else if (a == "--terms") terms = true;
     else if (a == "--max-time") max_time = std::stod(value());
     else if (a == "--effort-scale") settings.effort_scale = std::stod(value());
@@ -180,7 +199,7 @@ int main(int argc, char** argv) {
     std::ostringstream prefix;
     prefix << "marm-double-stance | " << parameters.thigh_length << " | " << parameters.shin_length << " | " << ds.nodes;
     for (const std::string& name : solvers) {
-      const auto r = solveRow(prefix.str(), name, *b.problem, verbose, max_time);
+      const auto r = solveRow(prefix.str(), name, *b.problem, choice, max_time);
       if (terms) printTerms(r.solution);
       if (terms && b.setup.collision) printNearPairs(*b.setup.collision, r.solution, ds.collision_margin);
     }
@@ -200,7 +219,7 @@ int main(int argc, char** argv) {
       }
       const auto& b = *built_scenario;
       for (const std::string& name : solvers) {
-        const auto r = solveRow(scenario + " | " + std::to_string(b.problem->N()), name, *b.problem, verbose, max_time);
+        const auto r = solveRow(scenario + " | " + std::to_string(b.problem->N()), name, *b.problem, choice, max_time);
         if (terms) printTerms(r.solution);
       }
     }
@@ -217,14 +236,14 @@ int main(int argc, char** argv) {
     marmot::solvers::Options options;
     options.max_time_s = max_time;
     options.verbosity = verbose;
-    const auto r0 = marmot::solvers::makeSolver(solvers[0])->solve(*b0.problem, options);
+    const auto r0 = choice.make(solvers[0])->solve(*b0.problem, options);
     std::cout << "phase 1 (no collision): " << marmot::solvers::toString(r0.status) << " " << r0.iterations << " its "
               << r0.time_s << " s\n";
     const marmot::ocp::Transcription nlp(*built.problem);
     const auto& x = nlp.solution(nlp.pointFrom(r0.solution));
     const auto& c = x.term("self_collision");
     for (std::size_t k = 0; k < c.nodes.size(); ++k) std::cout << "  node " << c.nodes[k] << " min distance " << c.values[k].minCoeff() << "\n";
-    const auto r = marmot::solvers::makeSolver(solvers[0])->solve(*built.problem, options, &r0.solution);
+    const auto r = choice.make(solvers[0])->solve(*built.problem, options, &r0.solution);
     std::cout << "phase 2: " << marmot::solvers::toString(r.status) << " " << r.iterations << " its " << r.time_s
               << " s violation " << r.max_violation << "\n" << r.message << "\n";
     printTerms(r.solution);
@@ -238,7 +257,7 @@ int main(int argc, char** argv) {
       const auto b = marmot::marm::buildSingleStance(parameters, s);
       marmot::solvers::Options options;
       options.max_time_s = max_time;
-      const auto r = marmot::solvers::makeSolver(solvers[0])->solve(*b.problem, options, warm ? &*warm : nullptr);
+      const auto r = choice.make(solvers[0])->solve(*b.problem, options, warm ? &*warm : nullptr);
       std::cout << "effort scale " << scale << ": " << marmot::solvers::toString(r.status) << " cost " << r.cost
                 << " violation " << r.max_violation << " iterations " << r.iterations << " time " << r.time_s << "\n";
       if (terms) printTerms(r.solution);
@@ -256,7 +275,7 @@ int main(int argc, char** argv) {
   std::cout << "| scenario | N | solver | status | cost | max violation | iterations | time (s) |\n"
                "|---|---|---|---|---|---|---|---|\n";
   for (const std::string& name : solvers) {
-    const auto r = solveRow("marm-single-stance-1g | " + std::to_string(settings.nodes), name, *built.problem, verbose,
+    const auto r = solveRow("marm-single-stance-1g | " + std::to_string(settings.nodes), name, *built.problem, choice,
                             max_time);
     if (terms) printTerms(r.solution);
   }

@@ -5,7 +5,7 @@
 //
 //   bench_ocp [--problem cart-pole] [--integrator rk4] [--sizes 50,100,200,400,800]
 //             [--solvers ceres,nlopt,ipopt] [--nlopt-budget 60] [--tol-constraint 1e-6]
-//             [--tol-optimality 1e-8] [--verbosity 0] [--warm-restart]
+//             [--tol-optimality 1e-8] [--verbosity 0] [--warm-restart] [--ceres key=value,...]
 //
 // Every backend gets the same solvers::Options (the tolerances above, default cost and step
 // tolerances). A backend's size is skipped when its previous size's time, scaled by the growth seen
@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "ceres_settings.hpp"
 #include "comma_list.hpp"
 #include "marmot/problems/problem_spec.hpp"
 #include "marmot/solvers/backends.hpp"
@@ -49,6 +50,7 @@ struct Settings {
   double optimality_tolerance = 1e-8;
   int verbosity = 0;
   bool warm_restart = false;
+  marmot::solvers::CeresSettings ceres;  ///< --ceres key=value,...
 };
 
 struct Run {
@@ -80,16 +82,18 @@ Settings parse(int argc, char** argv) {
     else if (a == "--tol-optimality") s.optimality_tolerance = std::stod(value());
     else if (a == "--verbosity") s.verbosity = std::stoi(value());
     else if (a == "--warm-restart") s.warm_restart = true;
+    else if (a == "--ceres") marmot::bench::parseCeresSettings(value(), s.ceres);
     else throw std::invalid_argument("bench_ocp: unknown argument '" + a + "' (see the comment at the top of bench_ocp.cpp)");
   }
   return s;
 }
 
 /// The backend of that name; for Ceres with a counter of its inner iterations.
-std::unique_ptr<marmot::solvers::Solver> makeBackend(const std::string& name, int* inner_iterations) {
+std::unique_ptr<marmot::solvers::Solver> makeBackend(const std::string& name, int* inner_iterations,
+                                                     const marmot::solvers::CeresSettings& ceres) {
 #ifdef MARMOT_HAVE_CERES_BACKEND
   if (name == "ceres") {
-    marmot::solvers::CeresSettings cs;
+    marmot::solvers::CeresSettings cs = ceres;
     cs.on_inner_solve = [inner_iterations](const marmot::solvers::CeresInnerSolve& s) {
       *inner_iterations += s.ceres_iterations;
     };
@@ -149,7 +153,7 @@ int main_(int argc, char** argv) {
       Run run;
       run.solver = solver;
       run.nodes = N;
-      auto backend = makeBackend(solver, &run.inner_iterations);
+      auto backend = makeBackend(solver, &run.inner_iterations, s.ceres);
       Options o = options;
       if (is_nlopt) o.max_time_s = 2 * s.nlopt_budget_s;
       std::fprintf(stderr, "bench_ocp: %s N=%d ...\n", solver.c_str(), N);
@@ -162,7 +166,7 @@ int main_(int argc, char** argv) {
                    run.reference_quantity.value_or(std::nan("")), run.result.message.c_str());
       if (s.warm_restart) {
         int unused = 0;
-        auto again = makeBackend(solver, &unused);
+        auto again = makeBackend(solver, &unused, s.ceres);
         run.restart = again->solve(*built.problem, o, &run.result.solution);
         const double q = built.reference ? built.quantity(built.reference->quantity, run.restart->solution) : std::nan("");
         std::fprintf(stderr, "  warm restart: %s, %d iterations, cost %.8g, violation %.2e, reference quantity %.8g: %s\n",

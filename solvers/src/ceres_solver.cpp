@@ -11,6 +11,10 @@
 // computed from the transcription's Jacobians and projected on the bounds.
 //
 // Active bounds: see ceres_bounds.hpp (coordinates held on a bound are locked between inner solves).
+// When Ceres stops on a collapsed trust region with the gradient still above its tolerance (it
+// projects its steps on the bounds, so a bound the step pushes through stalls it), the locks are
+// updated from the gradient there and Ceres solves again with the same multipliers and penalties
+// (at most CeresSettings::max_bound_passes times per outer iteration).
 //
 // Stop: Converged when max violation <= constraint_tolerance, Ceres converged, the active set of
 // bounds did not change and the first-order cost error |λᵀ r| of the multiplier estimate is below
@@ -67,10 +71,12 @@ void checkSettings(const CeresSettings& s) {
   if (!(s.initial_penalty > 0.0)) fail("initial_penalty must be positive");
   if (!(s.penalty_growth > 1.0)) fail("penalty_growth must be > 1");
   if (!(s.max_penalty >= s.initial_penalty)) fail("max_penalty must be >= initial_penalty");
+  if (!(s.warm_start_penalty > 0.0)) fail("warm_start_penalty must be positive");
   if (!(s.violation_decrease > 0.0 && s.violation_decrease < 1.0)) fail("violation_decrease must be in (0, 1)");
   if (!(s.cost_epsilon > 0.0)) fail("cost_epsilon must be positive");
   if (!(s.cost_accuracy > 0.0)) fail("cost_accuracy must be positive");
   if (s.max_polish_iterations < 0) fail("max_polish_iterations must be >= 0");
+  if (s.max_bound_passes < 0) fail("max_bound_passes must be >= 0");
   linearSolverType(s.linear_solver);
 }
 
@@ -128,6 +134,18 @@ struct CeresModel {
     }
   }
 };
+
+/// The first-order (PHR) multiplier update at constraint values g: λ_i = μ_i (s_i - Π(s_i)),
+/// s_i = g_i + λ_i/μ_i. With them, the Lagrangian's gradient is the augmented Lagrangian's.
+VecX<double> updatedMultipliers(const VecX<double>& g, const MultiplierState& multipliers,
+                                const detail::ConstraintBounds& bounds) {
+  VecX<double> lambda(g.size());
+  for (Eigen::Index i = 0; i < g.size(); ++i) {
+    const double s = g[i] + multipliers.lambda[i] / multipliers.mu[i];
+    lambda[i] = multipliers.mu[i] * (s - std::clamp(s, bounds.lower[i], bounds.upper[i]));
+  }
+  return lambda;
+}
 
 /// Puts the linear coordinates of every block into its bounds (a warm start may lie outside them;
 /// Ceres refuses such a start).
@@ -189,10 +207,19 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);  // coordinates with lower == upper
 
   double violation = nlp.maxViolation(x);
-  if (settings_.estimate_initial_multipliers && m > 0 && violation <= std::max(1e-3, 100 * tol))
+  if (settings_.estimate_initial_multipliers && m > 0 && violation <= std::max(1e-3, 100 * tol)) {
     multipliers.lambda = detail::leastSquaresMultipliers(nlp, x, bounds, std::max(tol, 1e-8));
+    // Near a solution a small penalty can leave it a saddle of the augmented Lagrangian (the inner
+    // solve then runs off along negative curvature: model ratios > 1 on the warm-started minimum
+    // time problem); with the multipliers known the start can afford a stiff one.
+    multipliers.mu.setConstant(std::clamp(settings_.warm_start_penalty, settings_.initial_penalty, settings_.max_penalty));
+    // A warm start knows its active bounds too: lock those the Lagrangian gradient pushes against,
+    // or the first inner solve (small penalties, bounds free) slides away from the answer.
+    active_bounds.update(x, detail::lagrangianGradient(nlp, x, multipliers.lambda));
+    active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);
+  }
 
-  IterationRecord rec{0, nlp.cost(x), violation, 0.0, m > 0 ? settings_.initial_penalty : 0.0, elapsed()};
+  IterationRecord rec{0, nlp.cost(x), violation, 0.0, m > 0 ? multipliers.mu.maxCoeff() : 0.0, elapsed()};
   result.log.push_back(rec);
   if (options.verbosity >= 1) printIteration(log, rec);
 
@@ -234,10 +261,25 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     const ocp::Transcription::Point before = x;
     ceres::Solver::Summary summary;
     const auto inner_start = Clock::now();
-    ceres::Solve(co, model.problem.get(), &summary);
+    int inner_iterations = 0;
+    // Ceres projects its steps on the bounds: a coordinate that reaches a bound the gradient pushes
+    // through makes the trust region collapse (CONVERGENCE on a vanishing step, the gradient still
+    // large). Lock such coordinates (same multipliers and penalties) and solve again.
+    for (int pass = 0;; ++pass) {
+      ceres::Solve(co, model.problem.get(), &summary);
+      inner_iterations += std::max(0, summary.num_successful_steps) + std::max(0, summary.num_unsuccessful_steps);
+      if (summary.termination_type != ceres::CONVERGENCE || pass >= settings_.max_bound_passes) break;
+      if (summary.iterations.empty() || summary.iterations.back().gradient_max_norm <= co.gradient_tolerance) break;
+      if (options.max_time_s - elapsed() <= 0.0) break;
+      const VecX<double> lambda = updatedMultipliers(detail::constraintValues(nlp, x), multipliers, bounds);
+      if (!active_bounds.update(x, detail::lagrangianGradient(nlp, x, lambda))) break;
+      active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);
+      if (debug) log << "[ceres] k=" << k << " bound pass " << pass + 1 << ": locked " << active_bounds.lockedCount()
+                     << " | " << summary.BriefReport() << "\n";
+      co.max_solver_time_in_seconds = options.max_time_s - elapsed();
+    }
     const double inner_time = std::chrono::duration<double>(Clock::now() - inner_start).count();
     result.iterations = k;
-    const int inner_iterations = std::max(0, summary.num_successful_steps) + std::max(0, summary.num_unsuccessful_steps);
     ceres_iterations += inner_iterations;
     last_report = summary.BriefReport();
     if (!summary.iterations.empty()) ceres_gradient = summary.iterations.back().gradient_max_norm;
@@ -258,11 +300,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     const VecX<double> g = detail::constraintValues(nlp, x);
     const VecX<double> rows = detail::rowViolations(g, bounds);
     violation = nlp.maxViolation(x);
-    // First-order multiplier update (PHR): λ = μ (s - Π(s)), s = g + λ/μ.
-    for (int i = 0; i < m; ++i) {
-      const double s = g[i] + multipliers.lambda[i] / multipliers.mu[i];
-      multipliers.lambda[i] = multipliers.mu[i] * (s - std::clamp(s, bounds.lower[i], bounds.upper[i]));
-    }
+    multipliers.lambda = updatedMultipliers(g, multipliers, bounds);
     // Stationarity of the Lagrangian with the updated multipliers, projected on the bounds; the
     // bounds the gradient pushes against are locked for the next inner solve.
     const VecX<double> grad = detail::lagrangianGradient(nlp, x, multipliers.lambda);

@@ -17,6 +17,7 @@
 #include "marmot/problems/marm/marm_posture.hpp"
 #include "marmot/problems/marm/marm_urdf.hpp"
 #include "marmot/ocp/resample.hpp"
+#include "marmot/solvers/ceres_solver.hpp"
 #include "marmot/solvers/solver.hpp"
 
 namespace marmot::marm::detail {
@@ -116,7 +117,15 @@ VecX<double> closestPosture(const std::shared_ptr<const Model>& model, const std
                  std::make_shared<constraints::TangentResidual>(space, reference, VecX<double>::Ones(model->nv)));
   solvers::Options options;
   options.constraint_tolerance = 1e-9;
-  const solvers::Result r = solvers::makeSolver("ceres")->solve(*p, options);
+  // Which inverse-kinematics branch this local solve lands on depends on the solver's path, and the
+  // posture searches (starts, least effort) were measured with these settings: pin them rather than
+  // follow the backend's defaults (with penalty growth 3 the single stance's best start posture
+  // went from 0.688 to 1.30 of the efforts).
+  solvers::CeresSettings settings;
+  settings.penalty_growth = 10.0;
+  settings.max_bound_passes = 0;
+  settings.warm_start_penalty = settings.initial_penalty;
+  const solvers::Result r = solvers::makeCeresSolver(settings)->solve(*p, options);
   if (!r.usable()) {
     std::string which;
     for (const TcpTarget& t : targets) which += (which.empty() ? "" : ", ") + t.frame;

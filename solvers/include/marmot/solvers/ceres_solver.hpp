@@ -35,8 +35,11 @@ struct CeresInnerSolve {
 
 struct CeresSettings {
   int max_inner_iterations = 200;   ///< Ceres iterations per inner solve
+  /// Extra Ceres solves in one outer iteration after updating the locked bounds, when Ceres stopped
+  /// on a vanishing step with the gradient above its tolerance (a bound it projected against).
+  int max_bound_passes = 5;
   double initial_penalty = 10.0;    ///< μ of every constraint row at the start
-  double penalty_growth = 10.0;
+  double penalty_growth = 3.0;
   double max_penalty = 1e8;         ///< cap on μ; at the cap a stalled violation means "infeasible"
   double violation_decrease = 0.25; ///< a row's violation must fall below this factor of its last one
   /// Converged also needs |Σ λ_i r_i| <= cost_accuracy max(1, |f|) (r: signed row violations): the
@@ -50,6 +53,9 @@ struct CeresSettings {
   double cost_epsilon = 1e-9;
   /// Start from least-squares multipliers when the starting point is nearly feasible (warm starts).
   bool estimate_initial_multipliers = true;
+  /// μ of every row when the start's multipliers are estimated (clamped to [initial_penalty,
+  /// max_penalty]).
+  double warm_start_penalty = 1e4;
   /// "sparse_normal_cholesky" (default: cost linear in N on banded multiple-shooting Jacobians),
   /// "dense_qr" or "dense_normal_cholesky" (small problems only).
   std::string linear_solver = "sparse_normal_cholesky";
