@@ -31,13 +31,13 @@ bool knownFailure(const SolveCase& c) {
       // local error, and at N = 200 it costs 58.0829 against Ipopt's 58.8181
       // (tests/oracle/test_cart_pole_replay.cpp). Kelly's figure is a local optimum.
       {"cart-pole", "ceres", "rk4"},
-      // Converges (21 outer iterations, 288 s, violation 1.9e-8) to the same cheaper local optimum as
+      // Converges (25 outer iterations, 178 s, violation 2.0e-7) to the same cheaper local optimum as
       // rk4: 58.22498, error 1.04e-2 (was: time limit after 7 outer iterations, cost 49.59).
       {"cart-pole", "ceres", "cvodes"},
-      // "infeasible": h(T) = 1.336 (rk4, 0.8 s) / 1.569 (cvodes, 39 s) with violation 2.6e-2 / 9.1e-3:
-      // the penalties reach their cap while the inner solves stay far from stationary (projected
-      // gradient 1e6 at the end) as the locked bounds change every outer iteration.
-      {"goddard", "ceres", "rk4"},
+      // Time limit (300 s, 42 outer iterations): h(T) = 1.012416 (error 4.1e-4, inside the 1e-3) but
+      // violation 1.3e-5; 600 s reach 1.012418 at 3.5e-9 without the stop test holding. With rk4 the
+      // same backend converges (h(T) = 1.0128369, 69 outer iterations, 8.8 s) since the bound passes
+      // and the penalty growth of 3 (it was "infeasible", h = 1.336, the penalties at their cap).
       {"goddard", "ceres", "cvodes"},
       // Ipopt's stop now needs the unscaled dual infeasibility <= 1e-8 (it used to stop at 1.8e-4,
       // h(T) = 1.009510, reported converged); rk4 converges (h(T) = 1.0128369, 481 iterations), but
