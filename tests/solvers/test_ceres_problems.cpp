@@ -142,6 +142,20 @@ TEST(CeresProblems, BadSettingsAreRejectedByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("cholmod_magic"), std::string::npos) << e.what();
   }
+  auto expectNamed = [](const CeresSettings& bad, const std::string& name) {
+    try {
+      makeCeresSolver(bad);
+      ADD_FAILURE() << "no exception for " << name;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  s = CeresSettings{};
+  s.max_bound_passes = -1;
+  expectNamed(s, "max_bound_passes");
+  s = CeresSettings{};
+  s.warm_start_penalty = 0.0;
+  expectNamed(s, "warm_start_penalty");
 }
 
 TEST(CeresProblems, ZeroIterationsIsAnIterationLimit) {
