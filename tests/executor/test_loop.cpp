@@ -29,10 +29,15 @@ TEST(ExecutorLoop, TimingStatisticsOnADryRunAt1kHz) {
   std::cout << r.summary() << "\n";
   ASSERT_TRUE(r.completed()) << r.abort.text;
   const TimingReport& t = r.timing;
-  const double expected_cycles = (r.ramp_time + 1.0 + 0.3) * 1000;
-  EXPECT_NEAR(double(t.cycles + t.missed_deadlines), expected_cycles, 3);
   // Absolute deadlines: executed plus skipped cycles account for the whole run, whatever the load
-  // (this 2-core machine is shared; stalls of tens of ms happen while others compile).
+  // (this 2-core machine is shared; stalls of tens of ms happen while others compile). The run ends
+  // at the first deadline at or after its end, so a stall in its last cycles overshoots by the
+  // deadlines that stall skipped (at most max_consecutive_missed); 1 more for the rounding of the
+  // accumulated time (a fresh-machine CI run counted 1504 for 1500, with at most 3 skipped in a row).
+  const double expected_cycles = (r.ramp_time + 1.0 + 0.3) * 1000;
+  const double accounted = double(t.cycles + t.missed_deadlines);
+  EXPECT_GE(accounted, expected_cycles - 1);
+  EXPECT_LE(accounted, expected_cycles + 1 + double(t.max_consecutive_missed));
   EXPECT_NEAR(t.period.p50, 1000.0, 100.0);
   EXPECT_GE(t.latency.min, 0.0);  // never woken before the deadline
   EXPECT_LE(t.period.min, t.period.p50);
