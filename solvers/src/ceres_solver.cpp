@@ -16,6 +16,9 @@
 // updated from the gradient there and Ceres solves again with the same multipliers and penalties
 // (at most CeresSettings::max_bound_passes times per outer iteration).
 //
+// Start: λ = 0, μ = initial_penalty; a start that is nearly feasible (a warm start) gets
+// least-squares multipliers, μ = warm_start_penalty and its active bounds locked.
+//
 // Stop: Converged when max violation <= constraint_tolerance, Ceres converged, the active set of
 // bounds did not change and the first-order cost error |λᵀ r| of the multiplier estimate is below
 // CeresSettings::cost_accuracy (at most max_polish_iterations more outer iterations for that; the
