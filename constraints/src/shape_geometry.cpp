@@ -206,7 +206,6 @@ std::pair<Vec3<double>, Vec3<double>> newtonPair(const Feature& fa, const SE3<do
   return {oMa.act(fa.point(x)), oMb.act(fb.point(x + na))};
 }
 
-
 }  // namespace
 
 PointDistance pointToShape(const Shape& shape, const Vec3<double>& p) {
