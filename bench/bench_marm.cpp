@@ -5,7 +5,8 @@
 //              [--thigh L --shin L] [--effort-scale S] [--max-time S] [--codesign l1,l2,...]
 //              [--double-codesign l1,l2,...] [--scenarios name1,name2,...] [--double-solve] [--coarse N0]
 //              [--debug] [--ceres key=value,...]
-// --ceres sets CeresSettings (e.g. penalty_growth=3,violation_decrease=0.5); --debug: verbosity 2.
+// --ceres sets CeresSettings (e.g. penalty_growth=3,violation_decrease=0.5); --debug: verbosity 2;
+// --debug-full: verbosity 3 (also Ceres' full report after every inner solve).
 // --coarse N0 sets the scenarios' coarse-to-fine guess (SingleStanceSettings::coarse_nodes; 0: none).
 // --double-solve solves the double stance for the robot of --thigh/--shin with each solver.
 // --scenarios solves registry problems (marmot solve's names) with each solver, in one run.
@@ -116,6 +117,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-collision") settings.self_collision = false;
     else if (a == "--verbose") verbose = true, choice.verbosity = std::max(choice.verbosity, 1);
     else if (a == "--debug") verbose = true, choice.verbosity = 2;
+    else if (a == "--debug-full") verbose = true, choice.verbosity = 3;
     else if (a == "--ceres") marmot::bench::parseCeresSettings(value(), choice.ceres);
     else if (a == "--terms") terms = true;
     else if (a == "--max-time") max_time = std::stod(value());

@@ -23,6 +23,9 @@ inline void parseCeresSettings(const std::string& text, marmot::solvers::CeresSe
     else if (key == "cost_accuracy") s.cost_accuracy = std::stod(value);
     else if (key == "max_polish_iterations") s.max_polish_iterations = std::stoi(value);
     else if (key == "max_bound_passes") s.max_bound_passes = std::stoi(value);
+    else if (key == "newton_acceleration") s.newton_acceleration = std::stoi(value) != 0;
+    else if (key == "newton_violation") s.newton_violation = std::stod(value);
+    else if (key == "newton_max_iterations") s.newton_max_iterations = std::stoi(value);
     else if (key == "linear_solver") s.linear_solver = value;
     else throw std::invalid_argument("--ceres: unknown setting '" + key + "'");
   }

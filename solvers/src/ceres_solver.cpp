@@ -16,6 +16,12 @@
 // updated from the gradient there and Ceres solves again with the same multipliers and penalties
 // (at most CeresSettings::max_bound_passes times per outer iteration).
 //
+// Newton acceleration (flat_kkt_newton.hpp; Birgin & Martínez 2008): after an outer iteration whose
+// violation is at most CeresSettings::newton_violation, and at a nearly feasible start, Newton's
+// method on the KKT system of the active set the PHR multipliers name, with the exact Hessian of
+// the Lagrangian; its point is taken only if it is a KKT point of the whole problem within the
+// tolerances (then Converged), otherwise the outer loop goes on from its own iterate.
+//
 // Start: λ = 0, μ = initial_penalty; a start that is nearly feasible (a warm start) gets
 // least-squares multipliers, μ = warm_start_penalty and its active bounds locked.
 //
@@ -40,6 +46,7 @@
 #include "ceres_manifold.hpp"
 #include "kkt_multipliers.hpp"
 #include "ceres_terms.hpp"
+#include "flat_kkt_newton.hpp"
 #include "marmot/solvers/backends.hpp"
 #include "marmot/solvers/ceres_solver.hpp"
 
@@ -80,6 +87,8 @@ void checkSettings(const CeresSettings& s) {
   if (!(s.cost_accuracy > 0.0)) fail("cost_accuracy must be positive");
   if (s.max_polish_iterations < 0) fail("max_polish_iterations must be >= 0");
   if (s.max_bound_passes < 0) fail("max_bound_passes must be >= 0");
+  if (!(s.newton_violation >= 0.0)) fail("newton_violation must be >= 0");
+  if (s.newton_max_iterations < 1) fail("newton_max_iterations must be >= 1");
   linearSolverType(s.linear_solver);
 }
 
@@ -91,7 +100,6 @@ struct CeresModel {
   std::unique_ptr<ceres::Problem> problem;
   std::vector<char> in_problem;  // per block: a Ceres parameter block
   int residual_blocks = 0;
-
   CeresModel(const ocp::Transcription& nlp, ocp::Transcription::Point& x, const MultiplierState& multipliers,
              double cost_epsilon, EvaluationErrors& errors, detail::EvaluationCounts& counts) {
     ceres::Problem::Options po;
@@ -150,6 +158,12 @@ VecX<double> updatedMultipliers(const VecX<double>& g, const MultiplierState& mu
   return lambda;
 }
 
+int worstRow(const VecX<double>& rows) {
+  Eigen::Index i = 0;
+  rows.maxCoeff(&i);
+  return static_cast<int>(i);
+}
+
 /// Puts the linear coordinates of every block into its bounds (a warm start may lie outside them;
 /// Ceres refuses such a start).
 void clampIntoBounds(const ocp::Transcription& nlp, ocp::Transcription::Point& x) {
@@ -203,11 +217,38 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   const int m = nlp.rows(TermKind::Constraint);
   const detail::ConstraintBounds bounds = detail::constraintBounds(nlp);
   MultiplierState multipliers{VecX<double>::Zero(m), VecX<double>::Constant(m, settings_.initial_penalty)};
+  auto largestPenalty = [&] { return m > 0 ? multipliers.mu.maxCoeff() : 0.0; };
   EvaluationErrors errors;
   detail::EvaluationCounts counts;
   CeresModel model(nlp, x, multipliers, settings_.cost_epsilon, errors, counts);
   detail::BoundActiveSet active_bounds(nlp);
   active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);  // coordinates with lower == upper
+
+  // Newton on the active set the iterate and its multipliers indicate; on success x becomes the KKT
+  // point. Counts attempts and steps for the message.
+  int newton_attempts = 0, newton_steps = 0;
+  double stationarity = std::numeric_limits<double>::quiet_NaN();
+  std::string newton_outcome;
+  ocp::Transcription::Point newton_from;  // the iterate an accepted Newton phase started from
+  double newton_next_violation = settings_.newton_violation;
+  auto tryNewton = [&](const VecX<double>& lambda) {
+    detail::KktNewtonSettings ks;
+    ks.constraint_tolerance = tol;
+    ks.optimality_tolerance = options.optimality_tolerance;
+    ks.max_iterations = settings_.newton_max_iterations;
+    ks.time_left = [&] { return options.max_time_s - elapsed(); };
+    if (options.verbosity >= 3) ks.log = &log;
+    const detail::KktNewtonResult r = detail::kktNewton(nlp, x, lambda, bounds, ks);
+    ++newton_attempts;
+    newton_steps += r.iterations;
+    newton_outcome = r.outcome;
+    if (debug) log << "[ceres] newton: " << r.outcome << "\n";
+    if (!r.accepted) return false;
+    newton_from = x;
+    x = r.x;
+    stationarity = r.stationarity;
+    return true;
+  };
 
   double violation = nlp.maxViolation(x);
   if (settings_.estimate_initial_multipliers && m > 0 && violation <= std::max(1e-3, 100 * tol)) {
@@ -222,9 +263,20 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);
   }
 
-  IterationRecord rec{0, nlp.cost(x), violation, 0.0, m > 0 ? multipliers.mu.maxCoeff() : 0.0, elapsed()};
+  IterationRecord rec{0, nlp.cost(x), violation, 0.0, largestPenalty(), elapsed()};
   result.log.push_back(rec);
   if (options.verbosity >= 1) printIteration(log, rec);
+  // An accepted Newton phase after outer iteration k is logged as iteration k + 1.
+  auto newtonConverged = [&](int k) {
+    violation = nlp.maxViolation(x);
+    rec = IterationRecord{k + 1, nlp.cost(x), violation, nlp.difference(newton_from, x).norm(),
+                          largestPenalty(), elapsed()};
+    result.log.push_back(rec);
+    if (options.verbosity >= 1) printIteration(log, rec);
+    result.iterations = k + 1;
+    result.status = Status::Converged;
+    return "converged (Newton on the active set: " + newton_outcome + ")";
+  };
 
   if (model.residual_blocks == 0) {
     result.status = violation <= tol ? Status::Converged : Status::Infeasible;
@@ -248,12 +300,21 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   double previous_violation = std::numeric_limits<double>::infinity();
   int stalled = 0, ceres_iterations = 0, polish_iterations = 0;
   double previous_cost_error = std::numeric_limits<double>::infinity();
-  double stationarity = std::numeric_limits<double>::quiet_NaN(), ceres_gradient = stationarity;
+  double ceres_gradient = std::numeric_limits<double>::quiet_NaN();
   std::string last_report, reason;
   result.status = Status::IterationLimit;
   reason = "reached max_iterations = " + std::to_string(options.max_iterations) + " outer iterations";
+  bool done = false;
+  // A warm start: its least-squares multipliers may already name the active set.
+  if (settings_.newton_acceleration && m > 0 && violation <= std::max(1e-3, 100 * tol) &&
+      settings_.estimate_initial_multipliers) {
+    if (tryNewton(multipliers.lambda)) {
+      reason = newtonConverged(0);
+      done = true;
+    }
+  }
 
-  for (int k = 1; k <= options.max_iterations; ++k) {
+  for (int k = 1; !done && k <= options.max_iterations; ++k) {
     const double remaining = options.max_time_s - elapsed();
     if (remaining <= 0.0) {
       result.status = Status::TimeLimit;
@@ -287,6 +348,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     last_report = summary.BriefReport();
     if (!summary.iterations.empty()) ceres_gradient = summary.iterations.back().gradient_max_norm;
     const bool inner_converged = summary.termination_type == ceres::CONVERGENCE;
+    if (options.verbosity >= 3) log << summary.FullReport() << "\n";
     if (options.verbosity >= 2) log << "  ceres: " << last_report << "\n";
     if (settings_.on_inner_solve)
       settings_.on_inner_solve(
@@ -311,7 +373,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     const bool active_set_changed = active_bounds.update(x, grad);
     active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);
     rec = IterationRecord{k, nlp.cost(x), violation, nlp.difference(before, x).norm(),
-                          m > 0 ? multipliers.mu.maxCoeff() : 0.0, elapsed()};
+                          largestPenalty(), elapsed()};
     result.log.push_back(rec);
     if (options.verbosity >= 1) printIteration(log, rec);
 
@@ -326,8 +388,9 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     const bool accurate =
         cost_error <= settings_.cost_accuracy * std::max(1.0, std::abs(cost_now)) || violation <= 1e-3 * tol;
     if (debug) log << "[ceres] k=" << k << " f=" << cost_now << " viol=" << violation << " E=" << cost_error
-                         << " stat=" << stationarity << " mu=" << (m ? multipliers.mu.maxCoeff() : 0.0)
+                         << " stat=" << stationarity << " mu=" << largestPenalty()
                          << " inner=" << inner_iterations << " conv=" << inner_converged
+                         << " worst=" << (m > 0 ? detail::constraintRowName(nlp, worstRow(rows)) : "-")
                          << " aset=" << active_set_changed << " locked=" << active_bounds.lockedCount()
                          << " t=" << elapsed() << " nv=" << counts.values << " nj=" << counts.jacobians << " | " << last_report << "\n";
     const bool feasible_and_stationary = violation <= tol && inner_converged && !active_set_changed;
@@ -335,6 +398,15 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
       result.status = Status::Converged;
       reason = "converged";
       break;
+    }
+    if (settings_.newton_acceleration && m > 0 && violation <= newton_next_violation) {
+      if (tryNewton(multipliers.lambda)) {
+        reason = newtonConverged(k);
+        break;
+      }
+      // Try again once the outer loop has halved the violation: a failed attempt costs Hessians
+      // (with CVODES shooting, many integrations), and from about the same point it fails again.
+      newton_next_violation = 0.5 * violation;
     }
     // Polishing: feasible, but the multipliers still move the cost; a noisy term (an adaptive
     // integrator) can keep the estimate from reaching cost_accuracy, so the polish is bounded.
@@ -376,8 +448,10 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   msg << reason << "; " << result.iterations << " outer / " << ceres_iterations << " Ceres iterations, max violation "
       << format(violation) << " (tolerance " << format(tol) << "), stationarity (projected |grad L|_inf) " << format(stationarity)
       << ", " << active_bounds.lockedCount() << " coordinates on an active bound; " << counts.values
-      << " value and " << counts.jacobians << " Jacobian evaluations of the terms"
-      << "; last Ceres solve: " << last_report;
+      << " value and " << counts.jacobians << " Jacobian evaluations of the terms";
+  if (newton_attempts > 0)
+    msg << "; Newton on the active set: " << newton_attempts << " tries, " << newton_steps << " steps, last: " << newton_outcome;
+  msg << "; last Ceres solve: " << last_report;
   result.message = msg.str();
   return result;
 }

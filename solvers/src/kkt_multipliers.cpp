@@ -33,6 +33,13 @@ VecX<double> rowViolations(const VecX<double>& g, const ConstraintBounds& b) {
   return (b.lower - g).cwiseMax(g - b.upper).cwiseMax(0.0);
 }
 
+std::string constraintRowName(const ocp::Transcription& nlp, int r) {
+  for (const auto& inst : nlp.instances())
+    if (nlp.termOf(inst).kind == TermKind::Constraint && r >= inst.row && r < inst.row + inst.m)
+      return "'" + nlp.termOf(inst).name + "'[" + std::to_string(r - inst.row) + "] at node " + std::to_string(inst.node);
+  return "constraint row " + std::to_string(r);
+}
+
 VecX<double> lagrangianGradient(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
                                 const VecX<double>& lambda) {
   VecX<double> grad = VecX<double>::Zero(nlp.tangentSize()), value;

@@ -4,6 +4,7 @@
 // with. Private to the solvers library.
 
 #include <functional>
+#include <string>
 
 #include "marmot/ocp/transcription.hpp"
 
@@ -20,6 +21,9 @@ VecX<double> constraintValues(const ocp::Transcription& nlp, const ocp::Transcri
 
 /// max(lower - g, g - upper, 0) per row.
 VecX<double> rowViolations(const VecX<double>& g, const ConstraintBounds& bounds);
+
+/// "'term'[i] at node k" for constraint row r, for messages.
+std::string constraintRowName(const ocp::Transcription& nlp, int r);
 
 /// ∇f(x) + J(x)ᵀ λ in the tangent (size tangentSize()): the gradient of the Lagrangian, and of the
 /// inner augmented-Lagrangian objective when λ is the freshly updated multiplier.

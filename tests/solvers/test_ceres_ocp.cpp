@@ -1,6 +1,7 @@
 // The Ceres backend on optimal control problems transcribed by multiple shooting: the double
 // integrator (minimum effort, analytic optimum 12; minimum time with |u| <= 1, T* = 2; the same with
-// T <= 1.5, infeasible), warm starts, and a rigid body reoriented on SE(3) x R^6.
+// T <= 1.5, infeasible), warm starts, the Newton acceleration, and a rigid body reoriented on
+// SE(3) x R^6.
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -127,6 +128,39 @@ TEST(CeresOcp, WarmStartFromAConvergedSolutionTakesFewerIterations) {
     EXPECT_NEAR(warm.cost, cold.cost, 1e-6);
     std::cout << (min_time ? "min time" : "min effort") << ": cold " << cold.iterations << " outer iterations ("
               << cold.time_s << " s), warm " << warm.iterations << " (" << warm.time_s << " s)\n";
+  }
+}
+
+// The Newton acceleration (CeresSettings::newton_acceleration, solvers/src/flat_kkt_newton): once
+// the augmented Lagrangian has named the active set, Newton on its KKT system lands on the discrete
+// optimum itself, in fewer outer iterations than the multiplier updates alone. Minimum effort:
+// 12 N² / (N² - 1) (RK4 is exact here; piecewise-constant inputs); minimum time: T = 2 with the
+// inputs on their bounds at every node (a bang-bang switch at node N / 2).
+TEST(CeresOcp, NewtonAccelerationLandsOnTheDiscreteOptimum) {
+  constexpr int N = 50;
+  for (const bool min_time : {false, true}) {
+    const Problem p = min_time ? minimumTime(N, 3.0, 0.5, 10.0) : minimumEffort(N);
+    const double optimum = min_time ? 2.0 : 12.0 * N * N / (N * N - 1.0);
+    CeresSettings without;
+    without.newton_acceleration = false;
+    const Result plain = makeCeresSolver(without)->solve(p, Options{});
+    const Result newton = makeCeresSolver()->solve(p, Options{});
+    const char* which = min_time ? "minimum time" : "minimum effort";
+    ASSERT_EQ(plain.status, Status::Converged) << which << ": " << plain.message;
+    ASSERT_EQ(newton.status, Status::Converged) << which << ": " << newton.message;
+    EXPECT_NE(newton.message.find("Newton on the active set"), std::string::npos) << newton.message;
+    // Minimum effort is strictly convex: Newton lands on the optimum (2e-13 measured; the
+    // multiplier updates alone stop 2.3e-7 away). Minimum time is degenerate (the Hessian is zero
+    // in the inputs, which sit on their bounds): 1e-8 on T (8.6e-10 measured).
+    EXPECT_NEAR(newton.cost, optimum, min_time ? 1e-8 : 1e-10) << which;
+    EXPECT_LE(newton.max_violation, 1e-9) << which;
+    EXPECT_NEAR(plain.cost, optimum, 1e-5) << which;
+    EXPECT_LT(newton.iterations, plain.iterations) << which;
+    if (min_time)
+      for (const auto& u : newton.solution["u"]) EXPECT_NEAR(std::abs(u[0]), 1.0, 1e-7);
+    std::cout << which << ": without Newton " << plain.iterations << " outer iterations, cost error "
+              << plain.cost - optimum << "; with Newton " << newton.iterations << ", cost error " << newton.cost - optimum
+              << "\n";
   }
 }
 

@@ -3,7 +3,10 @@
 // (inequality + equality + bounds), an infeasible pair of equalities, and bad settings.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "marmot/solvers/backends.hpp"
 #include "marmot/solvers/ceres_solver.hpp"
@@ -150,12 +153,17 @@ TEST(CeresProblems, BadSettingsAreRejectedByName) {
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
     }
   };
-  s = CeresSettings{};
-  s.max_bound_passes = -1;
-  expectNamed(s, "max_bound_passes");
-  s = CeresSettings{};
-  s.warm_start_penalty = 0.0;
-  expectNamed(s, "warm_start_penalty");
+  const std::vector<std::pair<std::string, std::function<void(CeresSettings&)>>> out_of_range = {
+      {"max_bound_passes", [](CeresSettings& c) { c.max_bound_passes = -1; }},
+      {"warm_start_penalty", [](CeresSettings& c) { c.warm_start_penalty = 0.0; }},
+      {"newton_violation", [](CeresSettings& c) { c.newton_violation = -1.0; }},
+      {"newton_max_iterations", [](CeresSettings& c) { c.newton_max_iterations = 0; }},
+  };
+  for (const auto& [name, spoil] : out_of_range) {
+    CeresSettings bad;
+    spoil(bad);
+    expectNamed(bad, name);
+  }
 }
 
 TEST(CeresProblems, ZeroIterationsIsAnIterationLimit) {

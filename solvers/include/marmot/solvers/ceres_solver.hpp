@@ -56,6 +56,15 @@ struct CeresSettings {
   /// μ of every row when the start's multipliers are estimated (clamped to [initial_penalty,
   /// max_penalty]).
   double warm_start_penalty = 1e4;
+  /// Newton's method on the KKT system of the active set the outer loop has found (rows whose PHR
+  /// multiplier is nonzero, coordinates held on a bound), with the exact Hessian of the Lagrangian:
+  /// tried after an outer iteration whose violation is at most newton_violation (after a failed
+  /// attempt: at most half the violation it was tried at), and at a nearly feasible start; its point replaces the iterate only if it is a KKT point of the whole problem
+  /// within the tolerances (signs of the multipliers included). The augmented Lagrangian alone
+  /// converges linearly and its Gauss-Newton inner solves drop the constraint curvature.
+  bool newton_acceleration = true;
+  double newton_violation = 1e-2;
+  int newton_max_iterations = 10;  ///< Newton steps per active-set guess
   /// "sparse_normal_cholesky" (default: cost linear in N on banded multiple-shooting Jacobians),
   /// "dense_qr" or "dense_normal_cholesky" (small problems only).
   std::string linear_solver = "sparse_normal_cholesky";
