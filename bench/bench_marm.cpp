@@ -4,11 +4,12 @@
 //   bench_marm [--nodes N] [--solvers ceres,ipopt] [--no-collision] [--verbose] [--terms]
 //              [--thigh L --shin L] [--effort-scale S] [--max-time S] [--codesign l1,l2,...]
 //              [--double-codesign l1,l2,...] [--scenarios name1,name2,...] [--double-solve] [--coarse N0]
-//              [--debug] [--ceres key=value,...]
+//              [--zero-gravity-solve] [--debug] [--ceres key=value,...]
 // --ceres sets CeresSettings (e.g. penalty_growth=3,violation_decrease=0.5); --debug: verbosity 2;
 // --debug-full: verbosity 3 (also Ceres' full report after every inner solve).
 // --coarse N0 sets the scenarios' coarse-to-fine guess (SingleStanceSettings::coarse_nodes; 0: none).
-// --double-solve solves the double stance for the robot of --thigh/--shin with each solver.
+// --double-solve solves the double stance for the robot of --thigh/--shin with each solver;
+// --zero-gravity-solve the 0 g transport (honours --nodes and --no-collision).
 // --scenarios solves registry problems (marmot solve's names) with each solver, in one run.
 #include <cstring>
 #include <iomanip>
@@ -25,6 +26,7 @@
 #include "marmot/problems/marm/marm_scenarios.hpp"
 #include "marmot/problems/marm/double_stance.hpp"
 #include "marmot/problems/marm/single_stance.hpp"
+#include "marmot/problems/marm/single_stance_0g.hpp"
 #include "marmot/problems/problem_spec.hpp"
 #include "marmot/solvers/backends.hpp"
 #include "marmot/solvers/ceres_solver.hpp"
@@ -107,7 +109,7 @@ int main(int argc, char** argv) {
   double max_time = 600;
   std::vector<double> continuation;
   std::vector<std::string> codesign, double_codesign, scenarios;
-  bool two_phase = false, double_solve = false;
+  bool two_phase = false, double_solve = false, zero_gravity_solve = false;
   auto parameters = marmot::marm::singleStanceParameters();  // the registry's robot (co-designed links)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -124,6 +126,7 @@ int main(int argc, char** argv) {
     else if (a == "--effort-scale") settings.effort_scale = std::stod(value());
     else if (a == "--two-phase") two_phase = true;
     else if (a == "--double-solve") double_solve = true;
+    else if (a == "--zero-gravity-solve") zero_gravity_solve = true;
     else if (a == "--coarse") settings.coarse_nodes = std::stoi(value());
     else if (a == "--codesign") codesign = marmot::bench::splitCommaList(value());
     else if (a == "--double-codesign") double_codesign = marmot::bench::splitCommaList(value());
@@ -183,6 +186,19 @@ int main(int argc, char** argv) {
             std::cout << "none found | " << e.what() << " |" << std::endl;
           }
         }
+    return 0;
+  }
+  if (zero_gravity_solve) {
+    // The 0 g transport for the robot of --thigh/--shin, honouring --nodes and --no-collision.
+    marmot::marm::ZeroGravitySettings z;
+    z.nodes = settings.nodes;
+    z.self_collision = settings.self_collision;
+    const auto b = marmot::marm::buildSingleStanceZeroGravity(parameters, z);
+    std::cout << "| scenario | N | collision | solver | status | cost | max violation | iterations | time (s) |\n"
+                 "|---|---|---|---|---|---|---|---|---|\n";
+    for (const std::string& name : solvers)
+      solveRow("marm-single-stance-0g | " + std::to_string(z.nodes) + " | " + (z.self_collision ? "yes" : "no"), name,
+               *b.problem, choice, max_time);
     return 0;
   }
   if (double_solve) {

@@ -95,6 +95,7 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
   for (int attempt = 0; attempt <= s.max_active_set_changes; ++attempt) {
     result.attempts = attempt + 1;
     FlatNlp flat(nlp, x0);
+    flat.setExactResidualHessian(true);
     std::vector<int> free_index(n, -1), active_index(m, -1);
     int nf = 0, ma = 0;
     for (int j = 0; j < n; ++j)
@@ -159,7 +160,7 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
         *s.log << "  [newton] attempt " << attempt + 1 << " step " << it << ": dual " << sci(dual_error) << ", primal "
                << sci(primal_error) << (worst_row >= 0 ? " in " + constraintRowName(nlp, worst_row) : "")
                << ", worst dual at " << tangentName(nlp, worst_coordinate) << ", "
-               << ma << " active rows, " << n - nf << " fixed\n";
+               << ma << " active rows, " << n - nf << " fixed; last Hessian shift " << sci(last_shift) << "\n";
       const double error = std::max(dual_error, primal_error);
       if (first_error < 0.0) first_error = error;
       if (error > 1e2 * first_error) {

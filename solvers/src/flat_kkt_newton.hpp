@@ -11,7 +11,8 @@
 //
 // (t_A: the bound each active row sits at; coordinates on an active bound fixed) converges
 // quadratically from there. Steps solve the sparse KKT system with the exact Hessian of the
-// Lagrangian of FlatNlp::hessianValues (Gauss-Newton for residual terms):
+// Lagrangian (FlatNlp::hessianValues with setExactResidualHessian: the r ∇²r part of residual
+// terms included, which Gauss-Newton drops; MARM's 0 g effort |τ(q, v, a, w)/20|² needs it):
 //
 //   [ H_FF + δI   J_AFᵀ ] [ Δz_F ]     [ ∇f_F + J_AFᵀ λ_A ]
 //   [ J_AF        −εI   ] [ Δλ_A ] = − [ g_A − t_A        ]

@@ -182,7 +182,8 @@ void FlatNlp::hessianValues(const double* z, double obj_factor, const double* la
     } else if (obj_factor == 0.0) {
       continue;
     }
-    if (term.kind == TermKind::Residual) {
+    const bool gauss_newton = term.kind == TermKind::Residual && !exact_residual_hessian_;
+    if (gauss_newton) {
       // Least squares: the Gauss-Newton Hessian 2 w J^T J (one Jacobian evaluation); the omitted
       // r ∇²r part vanishes as the residuals do, and regularisation residuals are near-linear.
       const MatX<double> J = stackedJacobian(h, r);
@@ -193,7 +194,7 @@ void FlatNlp::hessianValues(const double* z, double obj_factor, const double* la
     }
     int col = 0;
     for (int b : h.blocks) {
-      if (term.kind == TermKind::Residual) break;
+      if (gauss_newton) break;
       const auto& block = nlp_.blocks()[b];
       const VecX<double> x_saved = x_[b];
       const MatX<double> chain_saved = chain_[b];

@@ -68,10 +68,14 @@ class FlatNlp {
 
   /// The Hessian of the Lagrangian  obj_factor f(z) + Σ λ_r c_r(z), lower triangle, in the order of
   /// hessianRows()/hessianCols() (entries may repeat: they are summed). Per instance: residuals
-  /// give their Gauss-Newton part 2 w JᵀJ; costs and constraints forward differences of their
+  /// give their Gauss-Newton part 2 w JᵀJ (or their full Hessian, setExactResidualHessian); costs and constraints forward differences of their
   /// analytic (or Jet) gradient over the instance's own tangent columns (1 + tangent size Jacobian
   /// evaluations); constraint instances whose multipliers are all below 1e-9 are skipped.
   void hessianValues(const double* z, double obj_factor, const double* lambda, double* values);
+  /// Residual terms get their full Hessian 2 w (JᵀJ + Σ r_i ∇²r_i) (forward differences of 2 w Jᵀr,
+  /// as for costs) instead of Gauss-Newton: Newton's method on a KKT system needs the r ∇²r part
+  /// where residuals stay large at the optimum (an effort |τ(q, v, a, w)|² cost).
+  void setExactResidualHessian(bool exact) { exact_residual_hessian_ = exact; }
   int numHessianEntries() const { return static_cast<int>(hess_rows_.size()); }
   const std::vector<int>& hessianRows() const { return hess_rows_; }
   const std::vector<int>& hessianCols() const { return hess_cols_; }
@@ -128,6 +132,7 @@ class FlatNlp {
   Point x_;
   std::vector<MatX<double>> chain_;  ///< per block: M (empty for Euclidean blocks: identity)
   EvaluationCounts counts_;
+  bool exact_residual_hessian_ = false;
 };
 
 }  // namespace marmot::solvers::detail

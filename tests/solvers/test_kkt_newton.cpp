@@ -122,6 +122,26 @@ TEST(KktNewton, ConvergesQuadraticallyOnANonlinearEquality) {
   EXPECT_NEAR(r.lambda[0], 0.5, 1e-7);
 }
 
+TEST(KktNewton, UsesTheResidualsCurvature) {
+  // min (x² - 2)² + x²: x* = sqrt(1.5), where the first residual is -0.5, not 0. Gauss-Newton's
+  // Hessian (14 there, against the true 12) would converge linearly at rate 1/7 (about ten steps
+  // from x = 1.3); with the r ∇²r part Newton is quadratic.
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 1);
+  p.addResidual("curved", NodeSet::initial(), {x}, makeTerm(2, [](const auto& in, auto r) {
+                  r[0] = in[0][0] * in[0][0] - 2.0;
+                  r[1] = in[0][0];
+                }));
+  const ocp::Transcription nlp(p);
+  ocp::Transcription::Point pt = nlp.initialPoint();
+  pt[0][0] = 1.3;
+  const KktNewtonResult r = kktNewton(nlp, pt, VecX<double>(), constraintBounds(nlp), tight());
+  ASSERT_TRUE(r.accepted) << r.outcome;
+  EXPECT_LE(r.iterations, 5) << r.outcome;
+  EXPECT_NEAR(r.x[0][0], std::sqrt(1.5), 1e-11);
+}
+
 TEST(KktNewton, InconsistentActiveRowsAreRejectedByName) {
   // x = 0 and x = 1: no point satisfies both; Newton cannot reduce the residual and says where.
   Problem p(1);

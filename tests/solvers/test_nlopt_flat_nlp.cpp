@@ -158,6 +158,19 @@ VecX<double> lagrangianGradient(FlatNlp& flat, const VecX<double>& z, double obj
   return obj_factor * g + J.transpose() * lambda;
 }
 
+/// Central differences (step 1e-6) of lagrangianGradient, symmetrised.
+MatX<double> centralDifferenceHessian(FlatNlp& flat, const VecX<double>& z, double obj_factor, const VecX<double>& lambda) {
+  const double h = 1e-6;
+  MatX<double> fd(flat.numVariables(), flat.numVariables());
+  for (int j = 0; j < flat.numVariables(); ++j) {
+    VecX<double> zp = z, zm = z;
+    zp[j] += h;
+    zm[j] -= h;
+    fd.col(j) = (lagrangianGradient(flat, zp, obj_factor, lambda) - lagrangianGradient(flat, zm, obj_factor, lambda)) / (2 * h);
+  }
+  return 0.5 * (fd + fd.transpose());
+}
+
 // The constraint part of the Lagrangian Hessian (obj_factor = 0; the objective's residual terms
 // are Gauss-Newton by design) against central differences of the analytic gradient, on the
 // free-flyer problem away from the reference (RK4 shooting defects through quaternions, a
@@ -177,18 +190,39 @@ TEST(FlatNlp, ConstraintHessianMatchesFiniteDifferencesOfTheGradient) {
   const VecX<double> lambda = VecX<double>::Random(flat.numConstraints());
   const double obj_factor = 0.0;
   const MatX<double> H = denseHessian(flat, z, obj_factor, lambda);
-  const double h = 1e-6;
-  MatX<double> fd(flat.numVariables(), flat.numVariables());
-  for (int j = 0; j < flat.numVariables(); ++j) {
-    VecX<double> zp = z, zm = z;
-    zp[j] += h;
-    zm[j] -= h;
-    fd.col(j) = (lagrangianGradient(flat, zp, obj_factor, lambda) - lagrangianGradient(flat, zm, obj_factor, lambda)) / (2 * h);
-  }
-  const MatX<double> sym = 0.5 * (fd + fd.transpose());
+  const MatX<double> sym = centralDifferenceHessian(flat, z, obj_factor, lambda);
   // Forward differences inside hessianValues: ~1e-7 relative to the entries' scale.
   EXPECT_LT((H - sym).cwiseAbs().maxCoeff(), 1e-5 * (1 + sym.cwiseAbs().maxCoeff()));
   EXPECT_GT(sym.cwiseAbs().maxCoeff(), 1e-2);  // not a vacuous comparison
+}
+
+// setExactResidualHessian(true) (the Newton acceleration's Hessian): with the objective included,
+// a residual with curvature contributes 2 w (JᵀJ + Σ r ∇²r), which the whole Lagrangian Hessian
+// must match against central differences; the Gauss-Newton default misses the r ∇²r part there.
+TEST(FlatNlp, ExactResidualHessianMatchesFiniteDifferencesOfTheGradient) {
+  const auto space = test::freeBodySpace();
+  ocp::Problem p = withCouplingTerms(test::freeFlyerReorientation(3, space),
+                                     ocp::makeTerm(2, [](const auto& in, auto r) {
+                                       r[0] = in[0][3] * in[1][4] + in[0][0] * in[0][0];
+                                       r[1] = sin(in[0][6]) * in[1][7] - in[1][12];
+                                     }));
+  const auto x = p.variableByName("x");
+  p.addResidual("curved", ocp::NodeSet::all(), {x}, ocp::makeTerm(2, [](const auto& in, auto r) {
+                  r[0] = in[0][0] * in[0][1] + 0.5;
+                  r[1] = sin(in[0][7]) + in[0][4] * in[0][4];
+                }), 3.0);
+  const ocp::Transcription nlp(p);
+  FlatNlp flat(nlp, scrambled(nlp, 0.4));
+  std::srand(9);
+  const VecX<double> z = VecX<double>::Random(flat.numVariables()) * 0.5;
+  const VecX<double> lambda = VecX<double>::Random(flat.numConstraints());
+  const MatX<double> sym = centralDifferenceHessian(flat, z, 1.0, lambda);
+  const double scale = 1 + sym.cwiseAbs().maxCoeff();
+  const MatX<double> gauss_newton = denseHessian(flat, z, 1.0, lambda);
+  flat.setExactResidualHessian(true);
+  const MatX<double> exact = denseHessian(flat, z, 1.0, lambda);
+  EXPECT_LT((exact - sym).cwiseAbs().maxCoeff(), 1e-5 * scale);
+  EXPECT_GT((gauss_newton - sym).cwiseAbs().maxCoeff(), 1e-2 * scale);  // the part Gauss-Newton drops
 }
 
 TEST(TestProblems, RestToRestOracleMatchesItsClosedForm) {
