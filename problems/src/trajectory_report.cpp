@@ -10,7 +10,10 @@ namespace marmot::problems {
 
 bool ReportRow::within() const {
   if (kind == Kind::Info || std::isnan(limit)) return true;
-  return kind == Kind::Max ? value <= limit : value >= limit;
+  // A solution held on its bound (an active-set Newton step lands exactly there) reads back a
+  // few ulps outside it once recomputed from the dump: that is rounding, not a violation.
+  const double rounding = kRoundingTolerance * std::max(1.0, std::abs(limit));
+  return kind == Kind::Max ? value <= limit + rounding : value >= limit - rounding;
 }
 
 bool TrajectoryReport::withinLimits() const {

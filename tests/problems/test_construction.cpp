@@ -9,6 +9,7 @@
 
 #include "marmot/ocp/transcription.hpp"
 #include "marmot/problems/problem_spec.hpp"
+#include "marmot/problems/trajectory_report.hpp"
 
 namespace marmot::problems {
 namespace {
@@ -34,6 +35,21 @@ VecX<double> rhsFromEulerDefect(const Transcription& nlp, Transcription::Point& 
   }
   ADD_FAILURE() << "no dynamics instance at node 0";
   return {};
+}
+
+TEST(TrajectoryReport, AValueOnItsLimitIsWithinUpToRoundingOnly) {
+  // marm-single-stance-0g solved by Newton on the active set: the clearance recomputed from the
+  // dump read 0.09999999999999987 against >= 0.1 (1.3e-16 below): within. 1e-9 below is not.
+  problems::ReportRow min_row{"swing foot", "lowest height", 0.09999999999999987, 0.1, problems::ReportRow::Kind::Min};
+  EXPECT_TRUE(min_row.within());
+  min_row.value = 0.1 - 1e-9;
+  EXPECT_FALSE(min_row.within());
+  problems::ReportRow max_row{"joint torque", "arm_1_joint_3", 200.0 + 1e-11, 200.0, problems::ReportRow::Kind::Max};
+  EXPECT_TRUE(max_row.within());  // 5e-14 relative
+  max_row.value = 200.0 + 1e-6;
+  EXPECT_FALSE(max_row.within());
+  max_row.limit = std::nan("");
+  EXPECT_TRUE(max_row.within());  // a read-out
 }
 
 TEST(ProblemRegistry, ListsEveryProblemOnceAndRefusesUnknownNames) {

@@ -21,7 +21,10 @@ struct ReportRow {
   enum class Kind { Max, Min, Info } kind = Kind::Info;
   std::string unit;
   std::string detail;  ///< where (node, time) or a range, in words
-  bool within() const;  ///< true for Info rows and NaN limits
+  /// true for Info rows and NaN limits; a value within kRoundingTolerance max(1, |limit|) of its
+  /// limit counts as within (recomputed from a dump, a value held on its bound reads ulps outside).
+  bool within() const;
+  static constexpr double kRoundingTolerance = 1e-12;
 };
 
 struct TrajectoryReport {
