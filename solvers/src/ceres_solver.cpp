@@ -251,7 +251,9 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   };
 
   double violation = nlp.maxViolation(x);
-  if (settings_.estimate_initial_multipliers && m > 0 && violation <= std::max(1e-3, 100 * tol)) {
+  // A start this close to feasible (a warm start) gets least-squares multipliers and a Newton try.
+  const bool warm_start = settings_.estimate_initial_multipliers && m > 0 && violation <= std::max(1e-3, 100 * tol);
+  if (warm_start) {
     multipliers.lambda = detail::leastSquaresMultipliers(nlp, x, bounds, std::max(tol, 1e-8));
     // Near a solution a small penalty can leave it a saddle of the augmented Lagrangian (the inner
     // solve then runs off along negative curvature: model ratios > 1 on the warm-started minimum
@@ -306,8 +308,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   reason = "reached max_iterations = " + std::to_string(options.max_iterations) + " outer iterations";
   bool done = false;
   // A warm start: its least-squares multipliers may already name the active set.
-  if (settings_.newton_acceleration && m > 0 && violation <= std::max(1e-3, 100 * tol) &&
-      settings_.estimate_initial_multipliers) {
+  if (settings_.newton_acceleration && warm_start) {
     if (tryNewton(multipliers.lambda)) {
       reason = newtonConverged(0);
       done = true;

@@ -68,22 +68,19 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
   const double primal_target = 1e-3 * s.constraint_tolerance;
   const double dual_target = s.optimality_tolerance;
 
-  // The guess from the caller's point and multipliers.
-  std::vector<RowState> row_state(m, RowState::Inactive);
-  {
-    const VecX<double> g = constraintValues(nlp, x0);
-    for (int i = 0; i < m; ++i) {
-      if (bounds.lower[i] == bounds.upper[i]) row_state[i] = RowState::Equality;
-      else if (lambda0[i] > 0.0 || g[i] > bounds.upper[i] + s.constraint_tolerance) row_state[i] = RowState::Upper;
-      else if (lambda0[i] < 0.0 || g[i] < bounds.lower[i] - s.constraint_tolerance) row_state[i] = RowState::Lower;
-    }
-  }
+  // The guess from the caller's point and multipliers (one evaluation gives the rows and the
+  // Lagrangian gradient).
   FlatNlp start(nlp, x0);
   const int n = start.numVariables();
+  std::vector<RowState> row_state(m, RowState::Inactive);
   std::vector<CoordinateState> coord_state(n, CoordinateState::Free);
   {
-    const VecX<double> zero = VecX<double>::Zero(n);
-    const Evaluation e = evaluate(start, zero, lambda0);
+    const Evaluation e = evaluate(start, VecX<double>::Zero(n), lambda0);
+    for (int i = 0; i < m; ++i) {
+      if (bounds.lower[i] == bounds.upper[i]) row_state[i] = RowState::Equality;
+      else if (lambda0[i] > 0.0 || e.c[i] > bounds.upper[i] + s.constraint_tolerance) row_state[i] = RowState::Upper;
+      else if (lambda0[i] < 0.0 || e.c[i] < bounds.lower[i] - s.constraint_tolerance) row_state[i] = RowState::Lower;
+    }
     for (int j = 0; j < n; ++j) {
       const double lo = start.variableLower()[j], hi = start.variableUpper()[j];
       if (lo == hi) coord_state[j] = CoordinateState::Held;
