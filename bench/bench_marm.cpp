@@ -4,9 +4,10 @@
 //   bench_marm [--nodes N] [--solvers ceres,ipopt] [--no-collision] [--verbose] [--terms]
 //              [--thigh L --shin L] [--effort-scale S] [--max-time S] [--codesign l1,l2,...]
 //              [--double-codesign l1,l2,...] [--scenarios name1,name2,...] [--double-solve] [--coarse N0]
-//              [--zero-gravity-solve] [--debug] [--ceres key=value,...]
+//              [--zero-gravity-solve] [--debug] [--threads T] [--ceres key=value,...]
 // --ceres sets CeresSettings (e.g. penalty_growth=3,violation_decrease=0.5); --debug: verbosity 2;
 // --debug-full: verbosity 3 (also Ceres' full report after every inner solve).
+// --threads T: Options::threads of the trajectory solves (the guesses' inner solves keep one).
 // --coarse N0 sets the scenarios' coarse-to-fine guess (SingleStanceSettings::coarse_nodes; 0: none).
 // --double-solve solves the double stance for the robot of --thigh/--shin with each solver;
 // --zero-gravity-solve the 0 g transport (honours --nodes and --no-collision).
@@ -77,6 +78,7 @@ void printNearPairs(const marmot::constraints::CollisionModel& collision, const 
 struct SolverChoice {
   marmot::solvers::CeresSettings ceres;
   int verbosity = 0;  ///< --verbose: 1, --debug: 2 (the Ceres outer loop's internals)
+  int threads = 1;    ///< --threads: Options::threads (evaluation threads)
 
   std::unique_ptr<marmot::solvers::Solver> make(const std::string& name) const {
     return name == "ceres" ? marmot::solvers::makeCeresSolver(ceres) : marmot::solvers::makeSolver(name);
@@ -92,6 +94,7 @@ marmot::solvers::Result solveRow(const std::string& prefix, const std::string& s
   marmot::solvers::Options options;
   options.verbosity = choice.verbosity;
   options.max_time_s = max_time;
+  options.threads = choice.threads;
   const auto r = choice.make(solver)->solve(problem, options);
   std::cout << "| " << prefix << " | " << r.solver << " | " << marmot::solvers::toString(r.status) << " | " << r.cost
             << " | " << r.max_violation << " | " << r.iterations << " | " << r.time_s << " |" << std::endl;
@@ -120,6 +123,7 @@ int main(int argc, char** argv) {
     else if (a == "--verbose") verbose = true, choice.verbosity = std::max(choice.verbosity, 1);
     else if (a == "--debug") verbose = true, choice.verbosity = 2;
     else if (a == "--debug-full") verbose = true, choice.verbosity = 3;
+    else if (a == "--threads") choice.threads = std::stoi(value());
     else if (a == "--ceres") marmot::bench::parseCeresSettings(value(), choice.ceres);
     else if (a == "--terms") terms = true;
     else if (a == "--max-time") max_time = std::stod(value());

@@ -5,7 +5,7 @@
 //
 //   bench_ocp [--problem cart-pole] [--integrator rk4] [--sizes 50,100,200,400,800]
 //             [--solvers ceres,nlopt,ipopt] [--nlopt-budget 60] [--tol-constraint 1e-6]
-//             [--tol-optimality 1e-8] [--verbosity 0] [--warm-restart] [--ceres key=value,...]
+//             [--tol-optimality 1e-8] [--verbosity 0] [--warm-restart] [--threads 1] [--ceres key=value,...]
 //
 // Every backend gets the same solvers::Options (the tolerances above, default cost and step
 // tolerances). A backend's size is skipped when its previous size's time, scaled by the growth seen
@@ -50,6 +50,7 @@ struct Settings {
   double optimality_tolerance = 1e-8;
   int verbosity = 0;
   bool warm_restart = false;
+  int threads = 1;  ///< --threads: Options::threads
   marmot::solvers::CeresSettings ceres;  ///< --ceres key=value,...
 };
 
@@ -82,6 +83,7 @@ Settings parse(int argc, char** argv) {
     else if (a == "--tol-optimality") s.optimality_tolerance = std::stod(value());
     else if (a == "--verbosity") s.verbosity = std::stoi(value());
     else if (a == "--warm-restart") s.warm_restart = true;
+    else if (a == "--threads") s.threads = std::stoi(value());
     else if (a == "--ceres") marmot::bench::parseCeresSettings(value(), s.ceres);
     else throw std::invalid_argument("bench_ocp: unknown argument '" + a + "' (see the comment at the top of bench_ocp.cpp)");
   }
@@ -133,6 +135,7 @@ int main_(int argc, char** argv) {
   options.constraint_tolerance = s.constraint_tolerance;
   options.optimality_tolerance = s.optimality_tolerance;
   options.verbosity = s.verbosity;
+  options.threads = s.threads;
   options.log = &std::cerr;
 
   std::vector<Run> runs;

@@ -1,5 +1,5 @@
 // `marmot solve <problem> [--solver S] [--integrator I] [--nodes N] [--out FILE] [--json]
-// [--verbose] [--max-iterations K]`. Exit codes: 0 converged (usable), 3 solved but not usable,
+// [--verbose] [--max-iterations K] [--threads T]`. Exit codes: 0 converged (usable), 3 solved but not usable,
 // 2 wrong command line (unknown problem, solver or integrator, bad --nodes), 1 other failures
 // (e.g. the trajectory cannot be written).
 #include "commands/solve_command.hpp"
@@ -45,6 +45,7 @@ void runSolve(const SolveRequest& req) {
   solvers::Options options;
   if (req.max_iterations >= 0) options.max_iterations = req.max_iterations;
   options.verbosity = req.verbose ? 1 : 0;
+  options.threads = req.threads;
   options.log = req.json ? &std::cerr : &std::cout;  // stdout holds only the JSON object
   const solvers::Result result = solver->solve(*built.problem, options);
 
@@ -150,6 +151,11 @@ void addSolveCommand(CLI::App& app) {
   solve->add_flag("--verbose", req->verbose, "One log line per solver iteration (stderr with --json)");
   solve->add_option("--max-iterations", req->max_iterations, "Iteration limit (default: the solver's)")
       ->check(CLI::NonNegativeNumber);
+  solve->add_option("--threads", req->threads,
+                    "Threads evaluating the problem's terms (default 1; the values, and Ipopt's and NLopt's "
+                    "iterates, do not depend on it; Ceres' parallel sums round differently)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   solve->footer(
       "Exit code: 0 converged, 3 solved but not usable (infeasible, iteration limit...; the report is\n"
       "still printed), 2 wrong command line, 1 other failure. docs/formats.md describes the JSON and\n"

@@ -26,6 +26,7 @@ struct SolveRequest {
   bool json = false;
   bool verbose = false;
   int max_iterations = -1;  ///< -1: the solver's default
+  int threads = 1;          ///< Options::threads
 };
 
 void addSolveCommand(CLI::App& app);

@@ -236,6 +236,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     ks.constraint_tolerance = tol;
     ks.optimality_tolerance = options.optimality_tolerance;
     ks.max_iterations = settings_.newton_max_iterations;
+    ks.threads = std::max(1, options.threads);
     ks.time_left = [&] { return options.max_time_s - elapsed(); };
     if (options.verbosity >= 3) ks.log = &log;
     const detail::KktNewtonResult r = detail::kktNewton(nlp, x, lambda, bounds, ks);

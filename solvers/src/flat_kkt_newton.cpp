@@ -71,6 +71,7 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
   // The guess from the caller's point and multipliers (one evaluation gives the rows and the
   // Lagrangian gradient).
   FlatNlp start(nlp, x0);
+  start.setThreads(s.threads);
   const int n = start.numVariables();
   std::vector<RowState> row_state(m, RowState::Inactive);
   std::vector<CoordinateState> coord_state(n, CoordinateState::Free);
@@ -92,6 +93,7 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
   for (int attempt = 0; attempt <= s.max_active_set_changes; ++attempt) {
     result.attempts = attempt + 1;
     FlatNlp flat(nlp, x0);
+    flat.setThreads(s.threads);
     flat.setExactResidualHessian(true);
     std::vector<int> free_index(n, -1), active_index(m, -1);
     int nf = 0, ma = 0;

@@ -44,6 +44,7 @@ struct KktNewtonSettings {
   int max_iterations = 10;         ///< Newton steps per attempt
   int max_active_set_changes = 3;  ///< attempts after the first, each with a corrected active set
   double dual_regularization = 1e-10;  ///< ε: keeps dependent active rows solvable
+  int threads = 1;                     ///< evaluation threads (FlatNlp::setThreads)
   /// Time left (s), checked before every step; null: no limit.
   std::function<double()> time_left;
   /// One line per step (KKT residuals, the worst row, the step) when set.

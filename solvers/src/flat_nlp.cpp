@@ -7,6 +7,7 @@
 #include <string>
 
 #include "marmot/dynamics/autodiff.hpp"
+#include "parallel_for.hpp"
 
 namespace marmot::solvers::detail {
 
@@ -139,10 +140,10 @@ MatX<double> FlatNlp::chainAt(int i, const VecX<double>& zb, const VecX<double>&
       VecX<double>::Zero(b.ndx), b.ndx);
 }
 
-MatX<double> FlatNlp::stackedJacobian(const HessianLayout& h, VecX<double>& r) const {
+MatX<double> FlatNlp::stackedJacobian(const HessianLayout& h, const View& at, VecX<double>& r) const {
   const auto& inst = nlp_.instances()[h.instance];
   std::vector<MatX<double>> jac;
-  evaluateInZ(inst, r, jac);
+  evaluateInZ(inst, at, r, jac);
   MatX<double> J = MatX<double>::Zero(inst.m, h.size());
   for (std::size_t a = 0; a < inst.blocks.size(); ++a) {
     const int b = inst.blocks[a];
@@ -153,11 +154,12 @@ MatX<double> FlatNlp::stackedJacobian(const HessianLayout& h, VecX<double>& r) c
   return J;
 }
 
-VecX<double> FlatNlp::instanceGradient(const HessianLayout& h, double obj_factor, const double* lambda) const {
+VecX<double> FlatNlp::instanceGradient(const HessianLayout& h, const View& at, double obj_factor,
+                                       const double* lambda) const {
   const auto& inst = nlp_.instances()[h.instance];
   const ocp::Term& term = nlp_.termOf(inst);
   VecX<double> r;
-  const MatX<double> J = stackedJacobian(h, r);
+  const MatX<double> J = stackedJacobian(h, at, r);
   switch (term.kind) {
     case TermKind::Residual: return J.transpose() * (2.0 * obj_factor * term.weight * r);
     case TermKind::Cost: return J.transpose() * VecX<double>::Constant(1, obj_factor);
@@ -166,97 +168,120 @@ VecX<double> FlatNlp::instanceGradient(const HessianLayout& h, double obj_factor
   return VecX<double>::Zero(h.size());
 }
 
+bool FlatNlp::instanceHessian(const HessianLayout& h, Point& x, std::vector<MatX<double>>& chain, double obj_factor,
+                              const double* lambda, MatX<double>& H) const {
+  const auto& inst = nlp_.instances()[h.instance];
+  const ocp::Term& term = nlp_.termOf(inst);
+  if (!term.function->hasUsefulCurvature()) return false;
+  if (term.kind == TermKind::Constraint) {
+    // Multipliers of inactive rows are ~0 (interior point: mu / slack): their curvature is
+    // negligible next to the active rows', and skipping them saves most of the evaluations.
+    if (Eigen::Map<const VecX<double>>(lambda + inst.row, inst.m).cwiseAbs().maxCoeff() < 1e-9) return false;
+  } else if (obj_factor == 0.0) {
+    return false;
+  }
+  const View at{x, chain};
+  if (term.kind == TermKind::Residual && !exact_residual_hessian_) {
+    // Least squares: the Gauss-Newton Hessian 2 w J^T J (one Jacobian evaluation); the omitted
+    // r ∇²r part vanishes as the residuals do, and regularisation residuals are near-linear.
+    VecX<double> r;
+    const MatX<double> J = stackedJacobian(h, at, r);
+    H = 2.0 * obj_factor * term.weight * J.transpose() * J;
+    return true;
+  }
+  H.setZero(h.size(), h.size());
+  const VecX<double> base = instanceGradient(h, at, obj_factor, lambda);
+  int col = 0;
+  for (int b : h.blocks) {
+    const auto& block = nlp_.blocks()[b];
+    const VecX<double> x_saved = x[b];
+    const MatX<double> chain_saved = chain[b];
+    for (int c = 0; c < block.ndx; ++c, ++col) {
+      // Forward differences of the analytic gradient, step ~ sqrt(eps) relative to z.
+      const double zc = z_[block.tangent_offset + c];
+      const double step = 1.5e-8 * std::max(1.0, std::abs(zc));
+      VecX<double> zb = z_.segment(block.tangent_offset, block.ndx);
+      zb[c] += step;
+      x[b] = block.euclidean ? VecX<double>(reference_[b] + zb) : block.space->integrate(reference_[b], zb);
+      chain[b] = chainAt(b, zb, x[b]);
+      H.col(col) = (instanceGradient(h, at, obj_factor, lambda) - base) / step;
+    }
+    x[b] = x_saved;
+    chain[b] = chain_saved;
+  }
+  return true;
+}
+
 void FlatNlp::hessianValues(const double* z, double obj_factor, const double* lambda, double* values) {
   setPoint(z);
   std::fill(values, values + hess_rows_.size(), 0.0);
-  VecX<double> base, r;
-  MatX<double> H;
-  for (const HessianLayout& h : hessian_layout_) {
-    const auto& inst = nlp_.instances()[h.instance];
-    const ocp::Term& term = nlp_.termOf(inst);
-    if (!term.function->hasUsefulCurvature()) continue;
-    if (term.kind == TermKind::Constraint) {
-      // Multipliers of inactive rows are ~0 (interior point: mu / slack): their curvature is
-      // negligible next to the active rows', and skipping them saves most of the evaluations.
-      if (Eigen::Map<const VecX<double>>(lambda + inst.row, inst.m).cwiseAbs().maxCoeff() < 1e-9) continue;
-    } else if (obj_factor == 0.0) {
-      continue;
-    }
-    const bool gauss_newton = term.kind == TermKind::Residual && !exact_residual_hessian_;
-    if (gauss_newton) {
-      // Least squares: the Gauss-Newton Hessian 2 w J^T J (one Jacobian evaluation); the omitted
-      // r ∇²r part vanishes as the residuals do, and regularisation residuals are near-linear.
-      const MatX<double> J = stackedJacobian(h, r);
-      H = 2.0 * obj_factor * term.weight * J.transpose() * J;
-    } else {
-      H.setZero(h.size(), h.size());
-      base = instanceGradient(h, obj_factor, lambda);
-    }
-    int col = 0;
-    for (int b : h.blocks) {
-      if (gauss_newton) break;
-      const auto& block = nlp_.blocks()[b];
-      const VecX<double> x_saved = x_[b];
-      const MatX<double> chain_saved = chain_[b];
-      for (int c = 0; c < block.ndx; ++c, ++col) {
-        // Forward differences of the analytic gradient, step ~ sqrt(eps) relative to z.
-        const double zc = z_[block.tangent_offset + c];
-        const double step = 1.5e-8 * std::max(1.0, std::abs(zc));
-        VecX<double> zb = z_.segment(block.tangent_offset, block.ndx);
-        zb[c] += step;
-        x_[b] = block.euclidean ? VecX<double>(reference_[b] + zb) : block.space->integrate(reference_[b], zb);
-        chain_[b] = chainAt(b, zb, x_[b]);
-        H.col(col) = (instanceGradient(h, obj_factor, lambda) - base) / step;
-      }
-      x_[b] = x_saved;
-      chain_[b] = chain_saved;
-    }
+  // Each worker moves blocks of its own copy of the point; each instance writes its own entries.
+  const int workers = std::min<int>(threads_, std::max<std::size_t>(1, hessian_layout_.size()));
+  std::vector<Point> xs(workers, x_);
+  std::vector<std::vector<MatX<double>>> chains(workers, chain_);
+  parallelFor(static_cast<int>(hessian_layout_.size()), workers, [&](int k, int worker) {
+    const HessianLayout& h = hessian_layout_[k];
+    MatX<double> H;
+    if (!instanceHessian(h, xs[worker], chains[worker], obj_factor, lambda, H)) return;
     // Symmetrise and write the lower triangle (global row >= global column), as laid out.
     int e = h.first_entry;
     for (int i = 0; i < h.size(); ++i)
       for (int j = 0; j < h.size(); ++j)
         if (h.cols[i] >= h.cols[j]) values[e++] += 0.5 * (H(i, j) + H(j, i));
-  }
+  });
 }
 
-void FlatNlp::evaluateInZ(const ocp::Transcription::Instance& inst, VecX<double>& value,
+void FlatNlp::evaluateInZ(const ocp::Transcription::Instance& inst, const View& at, VecX<double>& value,
                           std::vector<MatX<double>>& jac) const {
-  nlp_.evaluate(inst, x_, value, &jac);
+  nlp_.evaluate(inst, at.x, value, &jac);
   for (std::size_t a = 0; a < inst.blocks.size(); ++a) {
     const int b = inst.blocks[a];
-    if (b >= 0 && chain_[b].size() > 0) jac[a] = jac[a] * chain_[b];
+    if (b >= 0 && at.chain[b].size() > 0) jac[a] = jac[a] * at.chain[b];
   }
 }
 
 double FlatNlp::objective(const double* z, double* grad) {
   setPoint(z);
   ++counts_.objective;
-  double f = 0.0;
-  VecX<double> r;
-  std::vector<MatX<double>> jac;
   Eigen::Map<VecX<double>> g(grad, grad ? n_ : 0);
   if (grad) {
     ++counts_.gradient;
     g.setZero();
   }
-  for (int i : objective_instances_) {
-    const auto& inst = nlp_.instances()[i];
+  // Per instance its cost and gradient pieces, summed afterwards in instance order (the same
+  // rounding for any thread count).
+  const int count = static_cast<int>(objective_instances_.size());
+  std::vector<double> costs(count);
+  std::vector<std::vector<VecX<double>>> pieces(grad ? count : 0);
+  parallelFor(count, threads_, [&](int k, int) {
+    const auto& inst = nlp_.instances()[objective_instances_[k]];
     const ocp::Term& term = nlp_.termOf(inst);
+    VecX<double> r;
     if (!grad) {
       nlp_.evaluate(inst, x_, r, nullptr);
-      f += nlp_.instanceCost(inst, r);
-      continue;
+      costs[k] = nlp_.instanceCost(inst, r);
+      return;
     }
-    evaluateInZ(inst, r, jac);
-    f += nlp_.instanceCost(inst, r);
+    std::vector<MatX<double>> jac;
+    evaluateInZ(inst, cached(), r, jac);
+    costs[k] = nlp_.instanceCost(inst, r);
     // residual: d(w |r|²) = 2 w Jᵀ r; cost: d r = Jᵀ (one row)
     const VecX<double> seed = term.kind == TermKind::Residual ? VecX<double>(2.0 * term.weight * r)
                                                                : VecX<double>::Ones(1);
+    pieces[k].resize(inst.blocks.size());
+    for (std::size_t a = 0; a < inst.blocks.size(); ++a)
+      if (inst.blocks[a] >= 0) pieces[k][a] = jac[a].transpose() * seed;
+  });
+  double f = 0.0;
+  for (int k = 0; k < count; ++k) {
+    f += costs[k];
+    if (!grad) continue;
+    const auto& inst = nlp_.instances()[objective_instances_[k]];
     for (std::size_t a = 0; a < inst.blocks.size(); ++a) {
       const int b = inst.blocks[a];
       if (b < 0) continue;
       const auto& block = nlp_.blocks()[b];
-      g.segment(block.tangent_offset, block.ndx) += jac[a].transpose() * seed;
+      g.segment(block.tangent_offset, block.ndx) += pieces[k][a];
     }
   }
   return f;
@@ -265,26 +290,26 @@ double FlatNlp::objective(const double* z, double* grad) {
 void FlatNlp::constraints(const double* z, double* c) {
   setPoint(z);
   ++counts_.constraints;
-  VecX<double> g;
-  for (const auto& layout : constraint_layout_) {
-    const auto& inst = nlp_.instances()[layout.instance];
+  parallelFor(static_cast<int>(constraint_layout_.size()), threads_, [&](int k, int) {
+    const auto& inst = nlp_.instances()[constraint_layout_[k].instance];
+    VecX<double> g;
     nlp_.evaluate(inst, x_, g, nullptr);
     std::copy(g.data(), g.data() + inst.m, c + inst.row);
-  }
+  });
 }
 
 void FlatNlp::jacobianValues(const double* z, double* values, double* c) {
   setPoint(z);
   ++counts_.jacobian;
   if (c) ++counts_.constraints;
-  VecX<double> g;
-  std::vector<MatX<double>> jac;
-  std::vector<MatX<double>> merged;
-  for (const auto& layout : constraint_layout_) {
+  parallelFor(static_cast<int>(constraint_layout_.size()), threads_, [&](int k, int) {
+    const ConstraintLayout& layout = constraint_layout_[k];
     const auto& inst = nlp_.instances()[layout.instance];
-    evaluateInZ(inst, g, jac);
+    VecX<double> g;
+    std::vector<MatX<double>> jac;
+    evaluateInZ(inst, cached(), g, jac);
     if (c) std::copy(g.data(), g.data() + inst.m, c + inst.row);
-    merged.assign(layout.blocks.size(), MatX<double>());
+    std::vector<MatX<double>> merged(layout.blocks.size());
     for (std::size_t s = 0; s < layout.blocks.size(); ++s)
       merged[s].setZero(inst.m, nlp_.blocks()[layout.blocks[s]].ndx);
     for (std::size_t a = 0; a < inst.blocks.size(); ++a)
@@ -293,7 +318,7 @@ void FlatNlp::jacobianValues(const double* z, double* values, double* c) {
     for (const MatX<double>& J : merged)
       for (int r = 0; r < J.rows(); ++r)
         for (int col = 0; col < J.cols(); ++col) values[e++] = J(r, col);
-  }
+  });
 }
 
 void FlatNlp::denseJacobian(const double* z, double* jac, double* c) {

@@ -18,6 +18,7 @@
 // every tangent column of each distinct argument block (an instance naming one block twice gets
 // one entry per element, the sum). Re-centre (x̄ <- x(z)) between solves, never during one.
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -77,6 +78,10 @@ class FlatNlp {
   /// where residuals stay large at the optimum (an effort |τ(q, v, a, w)|² cost).
   void setExactResidualHessian(bool exact) { exact_residual_hessian_ = exact; }
   int numHessianEntries() const { return static_cast<int>(hess_rows_.size()); }
+
+  /// Threads that evaluate the instances (Options::threads); the values do not depend on it.
+  void setThreads(int threads) { threads_ = std::max(1, threads); }
+  int threads() const { return threads_; }
   const std::vector<int>& hessianRows() const { return hess_rows_; }
   const std::vector<int>& hessianCols() const { return hess_cols_; }
 
@@ -96,8 +101,16 @@ class FlatNlp {
 
   /// Moves the cached point to z (recomputing x(z) and the chain matrices M only if z changed).
   void setPoint(const double* z);
+  /// The point an evaluation reads: x(z) and the chain matrices M per block (the cache, or a
+  /// worker's copy with one block moved for a Hessian difference).
+  struct View {
+    const Point& x;
+    const std::vector<MatX<double>>& chain;
+  };
+  View cached() const { return {x_, chain_}; }
   /// Jacobian of the instance in z (one m x ndx matrix per argument, chained through M).
-  void evaluateInZ(const ocp::Transcription::Instance& inst, VecX<double>& value, std::vector<MatX<double>>& jac) const;
+  void evaluateInZ(const ocp::Transcription::Instance& inst, const View& at, VecX<double>& value,
+                   std::vector<MatX<double>>& jac) const;
   void computeBounds();
   /// M of block i at tangent increment z_b around the reference (empty: identity).
   MatX<double> chainAt(int i, const VecX<double>& zb, const VecX<double>& xb) const;
@@ -112,9 +125,12 @@ class FlatNlp {
   };
   /// The instance's value r and Jacobian in z over the layout's stacked columns (an argument naming
   /// a block twice adds up).
-  MatX<double> stackedJacobian(const HessianLayout& h, VecX<double>& r) const;
+  MatX<double> stackedJacobian(const HessianLayout& h, const View& at, VecX<double>& r) const;
   /// Gradient in z of one instance's Lagrangian share, over the layout's stacked columns.
-  VecX<double> instanceGradient(const HessianLayout& h, double obj_factor, const double* lambda) const;
+  VecX<double> instanceGradient(const HessianLayout& h, const View& at, double obj_factor, const double* lambda) const;
+  /// The Hessian block of one instance (stacked columns), or false if it contributes nothing.
+  bool instanceHessian(const HessianLayout& h, Point& x, std::vector<MatX<double>>& chain, double obj_factor,
+                       const double* lambda, MatX<double>& H) const;
   std::vector<HessianLayout> hessian_layout_;
   std::vector<int> hess_rows_, hess_cols_;
 
@@ -133,6 +149,7 @@ class FlatNlp {
   std::vector<MatX<double>> chain_;  ///< per block: M (empty for Euclidean blocks: identity)
   EvaluationCounts counts_;
   bool exact_residual_hessian_ = false;
+  int threads_ = 1;
 };
 
 }  // namespace marmot::solvers::detail

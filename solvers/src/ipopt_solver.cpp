@@ -88,6 +88,7 @@ class IpoptSolver final : public Solver {
  protected:
   Result doSolve(const ocp::Transcription& nlp, ocp::Transcription::Point& x, const Options& options) override {
     detail::FlatNlp flat(nlp, x);
+    flat.setThreads(options.threads);
     if (flat.numVariables() == 0) throw std::invalid_argument("Ipopt: the problem has no decision variables");
 
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

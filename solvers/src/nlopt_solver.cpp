@@ -211,6 +211,7 @@ class NloptSolver final : public Solver {
   Result doSolve(const ocp::Transcription& nlp, ocp::Transcription::Point& x, const Options& options) override {
     const AlgorithmChoice& alg = options.algorithm.empty() ? algorithm_ : findAlgorithm(options.algorithm);
     detail::FlatNlp flat(nlp, x);
+    flat.setThreads(options.threads);
     const int n = flat.numVariables();
     Result result;
     if (n == 0) throw std::invalid_argument("NLopt: the problem has no decision variables");

@@ -38,6 +38,8 @@ Result Solver::solve(const ocp::Problem& problem, const Options& options, const 
     if (!(options.constraint_tolerance > 0.0) || options.max_iterations < 0 || !(options.max_time_s > 0.0))
       throw std::invalid_argument("solver options: constraint_tolerance and max_time_s must be positive, "
                                   "max_iterations non-negative");
+    if (options.threads < 1)
+      throw std::invalid_argument("solver options: threads must be >= 1, got " + std::to_string(options.threads));
     const ocp::Transcription nlp(problem);
     ocp::Transcription::Point x = warm_start ? nlp.pointFrom(*warm_start) : nlp.initialPoint();
     {

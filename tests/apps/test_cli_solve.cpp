@@ -108,6 +108,26 @@ TEST(CliSolve, JsonReportMatchesTheSameSolveInProcess) {
   EXPECT_TRUE(doc["trajectory"].is_null());
 }
 
+// --threads reaches the solver: the flat NLP's values do not depend on the thread count, so Ipopt's
+// (and NLopt's) answer is the one-thread answer to the last digit; Ceres' to its tolerances.
+TEST(CliSolve, ThreadsGiveTheOneThreadAnswer) {
+  REQUIRE_A_SOLVER(solver);
+  auto solveWith = [&](const char* threads) {
+    const test::CliResult run = runMarmot(
+        {"solve", "cart-pole", "--solver", solver, "--nodes", "30", "--threads", threads, "--json"});
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    return json::parse(run.out);
+  };
+  const json one = solveWith("1"), two = solveWith("2");
+  EXPECT_EQ(two["status"], "converged");
+  if (solver == "ceres") {
+    EXPECT_NEAR(two["cost"].get<double>(), one["cost"].get<double>(), 1e-6 * one["cost"].get<double>());
+  } else {
+    EXPECT_EQ(two["cost"].get<double>(), one["cost"].get<double>());
+    EXPECT_EQ(two["iterations"], one["iterations"]);
+  }
+}
+
 TEST(CliSolve, WritesTheTrajectoryAndItsSidecar) {
   REQUIRE_A_SOLVER(solver);
   const std::string out = (scratch() / "min_time.csv").string();
@@ -196,6 +216,10 @@ TEST(CliSolveErrors, TooFewNodesForTheProblem) {
   REQUIRE_A_SOLVER(solver);
   expectOneLineError(runMarmot({"solve", "min-time-double-integrator", "--solver", solver, "--nodes", "1"}), kUsage,
                      {"min-time-double-integrator", ">= 2"});
+}
+TEST(CliSolveErrors, BadThreads) {
+  for (const char* bad : {"0", "-2", "many"})
+    expectOneLineError(runMarmot({"solve", "double-integrator", "--threads", bad}), kUsage, {"--threads"});
 }
 TEST(CliSolveErrors, BadMaxIterations) {
   expectOneLineError(runMarmot({"solve", "double-integrator", "--max-iterations", "-1"}), kUsage,

@@ -14,6 +14,7 @@ endif()
 # (test_nlopt_*, test_ipopt_*; the shared problems are in test_nlopt_ipopt_problems.hpp).
 marmot_add_test(test_nlopt_flat_nlp SOURCES test_nlopt_flat_nlp.cpp LIBS marmot::solvers)
 target_include_directories(test_nlopt_flat_nlp PRIVATE ${PROJECT_SOURCE_DIR}/solvers/src)
+marmot_add_test(test_threads SOURCES test_threads.cpp LIBS marmot::solvers)
 marmot_add_test(test_kkt_newton SOURCES test_kkt_newton.cpp LIBS marmot::solvers)
 target_include_directories(test_kkt_newton PRIVATE ${PROJECT_SOURCE_DIR}/solvers/src)
 if("MARMOT_HAVE_NLOPT_BACKEND" IN_LIST marmot_solver_definitions)

@@ -74,6 +74,14 @@ ocp::Problem withCouplingTerms(ocp::Problem p, std::shared_ptr<ocp::TermFunction
   return p;
 }
 
+/// A coupling constraint with curvature in every entry (a square, a sine), for the Hessian tests.
+std::shared_ptr<ocp::TermFunction> curvedCoupling() {
+  return ocp::makeTerm(2, [](const auto& in, auto r) {
+    r[0] = in[0][3] * in[1][4] + in[0][0] * in[0][0];
+    r[1] = sin(in[0][6]) * in[1][7] - in[1][12];
+  });
+}
+
 TEST(FlatNlp, FreeFlyerDerivativesMatchFiniteDifferencesAwayFromTheReference) {
   const auto space = test::freeBodySpace();
   const ocp::Problem p = withCouplingTerms(test::freeFlyerReorientation(3, space),
@@ -177,12 +185,8 @@ MatX<double> centralDifferenceHessian(FlatNlp& flat, const VecX<double>& z, doub
 // constraint naming one block twice).
 TEST(FlatNlp, ConstraintHessianMatchesFiniteDifferencesOfTheGradient) {
   const auto space = test::freeBodySpace();
-  // The coupling constraint with curvature in every entry (a square, a sine).
   const ocp::Problem p = withCouplingTerms(test::freeFlyerReorientation(3, space),
-                                           ocp::makeTerm(2, [](const auto& in, auto r) {
-                                             r[0] = in[0][3] * in[1][4] + in[0][0] * in[0][0];
-                                             r[1] = sin(in[0][6]) * in[1][7] - in[1][12];
-                                           }));
+                                           curvedCoupling());
   const ocp::Transcription nlp(p);
   FlatNlp flat(nlp, scrambled(nlp, 0.4));
   std::srand(5);
@@ -202,10 +206,7 @@ TEST(FlatNlp, ConstraintHessianMatchesFiniteDifferencesOfTheGradient) {
 TEST(FlatNlp, ExactResidualHessianMatchesFiniteDifferencesOfTheGradient) {
   const auto space = test::freeBodySpace();
   ocp::Problem p = withCouplingTerms(test::freeFlyerReorientation(3, space),
-                                     ocp::makeTerm(2, [](const auto& in, auto r) {
-                                       r[0] = in[0][3] * in[1][4] + in[0][0] * in[0][0];
-                                       r[1] = sin(in[0][6]) * in[1][7] - in[1][12];
-                                     }));
+                                     curvedCoupling());
   const auto x = p.variableByName("x");
   p.addResidual("curved", ocp::NodeSet::all(), {x}, ocp::makeTerm(2, [](const auto& in, auto r) {
                   r[0] = in[0][0] * in[0][1] + 0.5;
@@ -223,6 +224,77 @@ TEST(FlatNlp, ExactResidualHessianMatchesFiniteDifferencesOfTheGradient) {
   const MatX<double> exact = denseHessian(flat, z, 1.0, lambda);
   EXPECT_LT((exact - sym).cwiseAbs().maxCoeff(), 1e-5 * scale);
   EXPECT_GT((gauss_newton - sym).cwiseAbs().maxCoeff(), 1e-2 * scale);  // the part Gauss-Newton drops
+}
+
+// Options::threads: the instances are evaluated on several threads, each writing its own entries
+// and the objective summed in instance order afterwards, so every value is bit-for-bit the one a
+// single thread gives (free-flyer problem away from the reference: manifold chains, a block named
+// twice, RK4 defects, residual and cost terms; exact residual Hessian and Lagrangian Hessian).
+TEST(FlatNlp, ThreadsGiveTheSameValuesBitForBit) {
+  const auto space = test::freeBodySpace();
+  ocp::Problem p = withCouplingTerms(test::freeFlyerReorientation(6, space),
+                                     curvedCoupling());
+  const ocp::Transcription nlp(p);
+  const auto reference = scrambled(nlp, 0.4);
+  std::srand(13);
+  const VecX<double> z = VecX<double>::Random(nlp.tangentSize()) * 0.5;
+  struct Values {
+    double f = 0.0;
+    VecX<double> grad, c, jac, hess;
+  };
+  auto valuesWith = [&](int threads) {
+    FlatNlp flat(nlp, reference);
+    flat.setThreads(threads);
+    flat.setExactResidualHessian(true);
+    Values v;
+    v.grad.resize(flat.numVariables());
+    v.c.resize(flat.numConstraints());
+    v.jac.resize(flat.numJacobianEntries());
+    v.hess.resize(flat.numHessianEntries());
+    v.f = flat.objective(z.data(), v.grad.data());
+    flat.jacobianValues(z.data(), v.jac.data());
+    flat.constraints(z.data(), v.c.data());
+    const VecX<double> lambda = VecX<double>::LinSpaced(flat.numConstraints(), -1.0, 1.0);
+    flat.hessianValues(z.data(), 0.7, lambda.data(), v.hess.data());
+    return v;
+  };
+  const Values one = valuesWith(1);
+  ASSERT_GT(one.hess.cwiseAbs().maxCoeff(), 1e-3);  // not a comparison of zeros
+  for (int threads : {2, 3, 64}) {
+    const Values many = valuesWith(threads);
+    EXPECT_EQ(many.f, one.f) << threads << " threads";
+    EXPECT_TRUE(many.grad == one.grad) << threads << " threads";
+    EXPECT_TRUE(many.c == one.c) << threads << " threads";
+    EXPECT_TRUE(many.jac == one.jac) << threads << " threads";
+    EXPECT_TRUE(many.hess == one.hess) << threads << " threads";
+  }
+}
+
+// A term that throws on a worker thread: the evaluation rethrows it on the caller's thread, with
+// the term's own message (no std::terminate, no half-written silence).
+TEST(FlatNlp, AnExceptionOnAWorkerThreadReachesTheCaller) {
+  ocp::Problem p = test::minimumTimeDoubleIntegrator(8);
+  const auto x = p.variableByName("x");
+  p.addConstraint("throws_at_node_5", ocp::NodeSet::all(), {x}, ocp::makeTerm(1, [](const auto& in, auto g) {
+                    using std::abs;
+                    if (abs(in[0][0] - 5.0) < 1e-12) throw std::runtime_error("term failed at x = 5");
+                    g[0] = in[0][0];
+                  }),
+                  VecX<double>::Constant(1, -10.0), VecX<double>::Constant(1, 10.0));
+  const ocp::Transcription nlp(p);
+  ocp::Transcription::Point pt = nlp.initialPoint();
+  pt[nlp.blockOf(x.index, 5)][0] = 5.0;
+  FlatNlp flat(nlp, pt);
+  flat.setThreads(2);
+  const VecX<double> zero = VecX<double>::Zero(flat.numVariables());
+  VecX<double> c(flat.numConstraints()), jac(flat.numJacobianEntries());
+  try {
+    flat.jacobianValues(zero.data(), jac.data(), c.data());
+    ADD_FAILURE() << "no exception";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("term failed at x = 5"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(flat.constraints(zero.data(), c.data()), std::exception);
 }
 
 TEST(TestProblems, RestToRestOracleMatchesItsClosedForm) {

@@ -47,6 +47,9 @@ struct Options {
   int max_iterations = 500;
   /// Wall-clock limit for the whole solve.
   double max_time_s = 600.0;
+  /// Threads evaluating the terms (>= 1): Ceres' residual blocks; the flat NLP's instances for
+  /// Ipopt, NLopt and the Ceres backend's Newton phase (there every value is the one a single
+  /// thread gives; Ceres' own parallel sums round differently, so its path may differ slightly).
   int threads = 1;
   /// 0: silent; 1: one line per iteration on `log`; 2: also the backend's own output.
   int verbosity = 0;
