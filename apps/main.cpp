@@ -11,6 +11,7 @@
 #include "commands/solve_command.hpp"
 #include "common/one_line.hpp"
 #include "common/usage_error.hpp"
+#include "marmot/solvers/allocator_tuning.hpp"
 
 namespace {
 
@@ -51,6 +52,7 @@ int reportError(const std::string& what, int exit_code) {
 
 int main(int argc, char** argv) {
   using namespace marmot::cli;
+  marmot::solvers::keepFreedMemoryInProcess();  // MUMPS' fronts: allocator_tuning.hpp
   CLI::App app("marmot: robot models, dynamics and trajectory optimisation. Results are JSON on stdout; "
                "errors and warnings go to stderr.",
                "marmot");

@@ -31,6 +31,7 @@
 #include "marmot/problems/problem_spec.hpp"
 #include "marmot/solvers/backends.hpp"
 #include "marmot/solvers/ceres_solver.hpp"
+#include "marmot/solvers/allocator_tuning.hpp"
 #include "marmot/solvers/solver.hpp"
 
 namespace {
@@ -105,6 +106,7 @@ marmot::solvers::Result solveRow(const std::string& prefix, const std::string& s
 }  // namespace
 
 int main(int argc, char** argv) {
+  marmot::solvers::keepFreedMemoryInProcess();  // as the marmot command line does
   marmot::marm::SingleStanceSettings settings;
   std::vector<std::string> solvers = {"ceres", "ipopt"};
   bool verbose = false, terms = false;

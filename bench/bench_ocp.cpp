@@ -32,6 +32,7 @@
 #include "marmot/solvers/solver.hpp"
 #ifdef MARMOT_HAVE_CERES_BACKEND
 #include "marmot/solvers/ceres_solver.hpp"
+#include "marmot/solvers/allocator_tuning.hpp"
 #endif
 
 namespace {
@@ -228,6 +229,7 @@ int main_(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  marmot::solvers::keepFreedMemoryInProcess();  // as the marmot command line does
   try {
     return main_(argc, argv);
   } catch (const std::exception& e) {

@@ -1,6 +1,6 @@
 # One library, three backends; a backend is compiled in when its sources are present (each backend
 # helper file set below) and its dependency is found.
-set(solver_sources src/solver.cpp src/registry.cpp src/kkt_multipliers.cpp)
+set(solver_sources src/solver.cpp src/registry.cpp src/kkt_multipliers.cpp src/allocator_tuning.cpp)
 set(solver_private_deps)
 set(solver_definitions)
 
