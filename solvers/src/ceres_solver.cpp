@@ -223,6 +223,13 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   CeresModel model(nlp, x, multipliers, settings_.cost_epsilon, errors, counts);
   detail::BoundActiveSet active_bounds(nlp);
   active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);  // coordinates with lower == upper
+  // Locks the coordinates the Lagrangian gradient `grad` pushes against their bounds (and frees the
+  // others) in the Ceres problem; true if the locked set changed.
+  auto relockBounds = [&](const VecX<double>& grad) {
+    const bool changed = active_bounds.update(x, grad);
+    active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);
+    return changed;
+  };
 
   // Newton on the active set the iterate and its multipliers indicate; on success x becomes the KKT
   // point. Counts attempts and steps for the message.
@@ -262,8 +269,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     multipliers.mu.setConstant(std::clamp(settings_.warm_start_penalty, settings_.initial_penalty, settings_.max_penalty));
     // A warm start knows its active bounds too: lock those the Lagrangian gradient pushes against,
     // or the first inner solve (small penalties, bounds free) slides away from the answer.
-    active_bounds.update(x, detail::lagrangianGradient(nlp, x, multipliers.lambda));
-    active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);
+    relockBounds(detail::lagrangianGradient(nlp, x, multipliers.lambda));
   }
 
   IterationRecord rec{0, nlp.cost(x), violation, 0.0, largestPenalty(), elapsed()};
@@ -338,8 +344,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
       if (summary.iterations.empty() || summary.iterations.back().gradient_max_norm <= co.gradient_tolerance) break;
       if (options.max_time_s - elapsed() <= 0.0) break;
       const VecX<double> lambda = updatedMultipliers(detail::constraintValues(nlp, x), multipliers, bounds);
-      if (!active_bounds.update(x, detail::lagrangianGradient(nlp, x, lambda))) break;
-      active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);
+      if (!relockBounds(detail::lagrangianGradient(nlp, x, lambda))) break;
       if (debug) log << "[ceres] k=" << k << " bound pass " << pass + 1 << ": locked " << active_bounds.lockedCount()
                      << " | " << summary.BriefReport() << "\n";
       co.max_solver_time_in_seconds = options.max_time_s - elapsed();
@@ -372,8 +377,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     // bounds the gradient pushes against are locked for the next inner solve.
     const VecX<double> grad = detail::lagrangianGradient(nlp, x, multipliers.lambda);
     stationarity = active_bounds.stationarity(x, grad);
-    const bool active_set_changed = active_bounds.update(x, grad);
-    active_bounds.apply(*model.problem, x, model.manifolds, model.in_problem);
+    const bool active_set_changed = relockBounds(grad);
     rec = IterationRecord{k, nlp.cost(x), violation, nlp.difference(before, x).norm(),
                           largestPenalty(), elapsed()};
     result.log.push_back(rec);
