@@ -29,9 +29,9 @@
 #include "marmot/problems/marm/single_stance.hpp"
 #include "marmot/problems/marm/single_stance_0g.hpp"
 #include "marmot/problems/problem_spec.hpp"
+#include "marmot/solvers/allocator_tuning.hpp"
 #include "marmot/solvers/backends.hpp"
 #include "marmot/solvers/ceres_solver.hpp"
-#include "marmot/solvers/allocator_tuning.hpp"
 #include "marmot/solvers/solver.hpp"
 
 namespace {

@@ -28,11 +28,11 @@
 #include "ceres_settings.hpp"
 #include "comma_list.hpp"
 #include "marmot/problems/problem_spec.hpp"
+#include "marmot/solvers/allocator_tuning.hpp"
 #include "marmot/solvers/backends.hpp"
 #include "marmot/solvers/solver.hpp"
 #ifdef MARMOT_HAVE_CERES_BACKEND
 #include "marmot/solvers/ceres_solver.hpp"
-#include "marmot/solvers/allocator_tuning.hpp"
 #endif
 
 namespace {

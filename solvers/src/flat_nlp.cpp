@@ -216,10 +216,11 @@ void FlatNlp::hessianValues(const double* z, double obj_factor, const double* la
   setPoint(z);
   std::fill(values, values + hess_rows_.size(), 0.0);
   // Each worker moves blocks of its own copy of the point; each instance writes its own entries.
-  const int workers = std::min<int>(threads_, std::max<std::size_t>(1, hessian_layout_.size()));
+  const int count = static_cast<int>(hessian_layout_.size());
+  const int workers = std::clamp(threads_, 1, std::max(1, count));  // as parallelFor clamps
   std::vector<Point> xs(workers, x_);
   std::vector<std::vector<MatX<double>>> chains(workers, chain_);
-  parallelFor(static_cast<int>(hessian_layout_.size()), workers, [&](int k, int worker) {
+  parallelFor(count, workers, [&](int k, int worker) {
     const HessianLayout& h = hessian_layout_[k];
     MatX<double> H;
     if (!instanceHessian(h, xs[worker], chains[worker], obj_factor, lambda, H)) return;
