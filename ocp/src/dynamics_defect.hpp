@@ -18,7 +18,7 @@ class ShootingDefect final : public TermFunction {
   void evaluate(const TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override;
   bool jacobians(const TermArgs<double>& in, Eigen::Ref<VecX<double>> out,
                  std::span<MatX<double>> jac) const override;
-  bool hasUsefulCurvature() const override { return !integrator_->isAdaptive(); }
+  double jacobianNoise() const override { return integrator_->jacobianNoise(); }
 
  private:
   double stepOf(const TermArgs<double>& in) const;

@@ -1,7 +1,8 @@
 // Ipopt backend (3.11, MUMPS): interior point on the flat view of the transcription, sparse
 // constraint Jacobian. Hessian of the Lagrangian (Options::algorithm): "exact" (the default) from
-// central differences of each term instance's analytic/Jet gradient (FlatNlp::hessianValues:
-// block-sparse, 2 × instance tangent size Jacobian evaluations per instance), or
+// forward differences of each term instance's analytic/Jet gradient (FlatNlp::hessianValues:
+// block-sparse, 1 + instance tangent size Jacobian evaluations per instance, the step the square
+// root of the term's Jacobian noise: 1.5e-8, or 1e-4 for CVODES at rtol 1e-8), or
 // "limited-memory" (L-BFGS). With a limited-memory Hessian Ipopt needed 500+ iterations on
 // problems with strongly curved constraints (the MARM torque limits); the exact one converges in
 // tens.
@@ -97,12 +98,13 @@ class IpoptSolver final : public Solver {
     std::string hessian = options.algorithm.empty() ? hessian_ : options.algorithm;
     if (hessian != "exact" && hessian != "limited-memory")
       throw std::invalid_argument("Ipopt: unknown algorithm '" + hessian + "' (known: exact, limited-memory)");
-    // Dynamics integrated by an adaptive integrator have no usable second derivatives, and a
-    // Hessian without the dynamics' curvature is worse than L-BFGS: use L-BFGS for the problem.
-    bool adaptive_dynamics = false;
+    // A Hessian without the dynamics' curvature is worse than L-BFGS: should the dynamics have
+    // none to give, use L-BFGS for the problem. (An adaptive integrator's shooting defects do
+    // give it: their Jacobians are differenced with a step matched to the integrator's tolerance.)
+    bool flat_dynamics = false;
     for (const ocp::Term& t : nlp.problem().terms())
-      if (t.is_dynamics && !t.function->hasUsefulCurvature()) adaptive_dynamics = true;
-    const bool fell_back = hessian == "exact" && adaptive_dynamics;
+      if (t.is_dynamics && !t.function->hasUsefulCurvature()) flat_dynamics = true;
+    const bool fell_back = hessian == "exact" && flat_dynamics;
     if (fell_back) hessian = "limited-memory";
     setOption(*app, "hessian_approximation", hessian);
     setOption(*app, "tol", options.optimality_tolerance);
@@ -136,7 +138,7 @@ class IpoptSolver final : public Solver {
       mapped = {Status::Converged, "stopped at the acceptable level, but the final point meets the requested tolerances"};
     result.status = mapped.status;
     result.message = std::string("Ipopt: ") + mapped.text;
-    if (fell_back) result.message += " (limited-memory Hessian: the dynamics use an adaptive integrator)";
+    if (fell_back) result.message += " (limited-memory Hessian: the dynamics have no usable second derivatives)";
     char measured[200];
     std::snprintf(measured, sizeof measured,
                   "; final dual infeasibility %.3g, complementarity %.3g (tolerance %.3g), constraint violation %.3g "

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "integrators/ode_fixtures.hpp"
 #include "marmot/dynamics/arkode_integrator.hpp"
@@ -118,6 +119,21 @@ TEST(SundialsJacobians, UserSuppliedOdeJacobiansAreUsed) {
   EXPECT_NEAR(J.du(0, 0), (1 - e) / a, 1e-9);
   EXPECT_NEAR(J.dp(0, 0), -x0 * T * e - b / (a * a) * (1 - e) + b / a * T * e, 1e-9);
   EXPECT_NEAR(J.ddt[0], -a * exact + b, 1e-9);
+}
+
+// How rough the step Jacobians are in the inputs, which sets the difference step of a Hessian
+// built from them (ocp::TermFunction::jacobianNoise): the tolerance for the adaptive integrators,
+// machine epsilon for the fixed-step ones (exact derivatives of a smooth map).
+TEST(SundialsJacobians, NoiseIsTheRelativeTolerance) {
+  CvodesOptions c;
+  c.rtol = 3e-7;
+  EXPECT_TRUE(CvodesIntegrator(c).isAdaptive());
+  EXPECT_EQ(CvodesIntegrator(c).jacobianNoise(), 3e-7);
+  ArkodeOptions k;
+  k.rtol = 2e-9;
+  EXPECT_EQ(ArkodeIntegrator(k).jacobianNoise(), 2e-9);
+  EXPECT_FALSE(RungeKutta4().isAdaptive());
+  EXPECT_EQ(RungeKutta4().jacobianNoise(), std::numeric_limits<double>::epsilon());
 }
 
 TEST(SundialsErrors, NonEuclideanSpaceIsRefused) {

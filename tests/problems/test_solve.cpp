@@ -39,11 +39,6 @@ bool knownFailure(const SolveCase& c) {
       // same backend converges (h(T) = 1.0128369, 69 outer iterations, 8.8 s) since the bound passes
       // and the penalty growth of 3 (it was "infeasible", h = 1.336, the penalties at their cap).
       {"goddard", "ceres", "cvodes"},
-      // Ipopt's stop now needs the unscaled dual infeasibility <= 1e-8 (it used to stop at 1.8e-4,
-      // h(T) = 1.009510, reported converged); rk4 converges (h(T) = 1.0128369, 481 iterations), but
-      // with CVODES the limited-memory Hessian crawls (steps ~ 1e-4 at the barrier floor mu = 1e-11):
-      // iteration_limit at 500, h(T) = 1.008888, violation 1.2e-11.
-      {"goddard", "ipopt", "cvodes"},
       // SLSQP: 2-4 iterations, violation 0.43 (rk4) / 0.048 (cvodes) from COPS's guess (violation
       // 0.41 at the start, never reduced): NLopt's "more than iter SQP iterations" failure (SLSQP
       // modes 3/4/9: LSQ subproblem iteration limit or incompatible linearised constraints) or an

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "flat_nlp.hpp"
+#include "marmot/dynamics/cvodes_integrator.hpp"
 #include "solvers/test_nlopt_ipopt_problems.hpp"
 
 namespace marmot::solvers::detail {
@@ -224,6 +225,52 @@ TEST(FlatNlp, ExactResidualHessianMatchesFiniteDifferencesOfTheGradient) {
   const MatX<double> exact = denseHessian(flat, z, 1.0, lambda);
   EXPECT_LT((exact - sym).cwiseAbs().maxCoeff(), 1e-5 * scale);
   EXPECT_GT((gauss_newton - sym).cwiseAbs().maxCoeff(), 1e-2 * scale);  // the part Gauss-Newton drops
+}
+
+// Shooting defects integrated by CVODES carry the dynamics' curvature too (without it Ipopt fell
+// back to L-BFGS and crawled: goddard/cvodes ended at the iteration limit). Their Jacobians are
+// CVODES forward sensitivities, smooth in the inputs only to within rtol, so hessianValues steps
+// by sqrt(rtol) (FlatNlp::instanceHessian). Closed-form flow of x' = (u a, -b^2) over dt:
+//   Φ = (a e^{u dt}, b / (1 + b dt)),
+// so the defect d = x1 - Φ(x0, u0) has  ∇²(λᵀd) = -λ_a ∇²(a e^{u dt}) - λ_b ∇²(b / (1 + b dt)).
+TEST(FlatNlp, CvodesDefectHessianMatchesTheClosedForm) {
+  using namespace ocp;
+  const double dt = 0.5;
+  Problem p(1);
+  const auto x = p.addState("x", 2, {"a", "b"});
+  const auto u = p.addInput("u", 1);
+  p.setTimeStep(dt);
+  p.setDynamics(x, u,
+                makeOde(std::make_shared<EuclideanSpace>(2), 1, 0,
+                        [](const auto& xs, const auto& us, const auto&, auto& xdot) {
+                          xdot[0] = us[0] * xs[0];
+                          xdot[1] = -xs[1] * xs[1];
+                        }),
+                std::make_shared<CvodesIntegrator>());
+  const double a = 1.3, b = 0.9, w = 0.8;
+  p.setInitialGuess(x, NodeSet::all(), Eigen::Vector2d(a, b));
+  p.setInitialGuess(u, NodeSet::inputs(), VecX<double>::Constant(1, w));
+  const Transcription nlp(p);
+  FlatNlp flat(nlp, nlp.initialPoint());
+  ASSERT_EQ(flat.numConstraints(), 2);
+  const Eigen::Vector2d lambda(0.7, -1.1);
+
+  const int ia = nlp.blocks()[nlp.blockOf(x.index, 0)].tangent_offset, ib = ia + 1;
+  const int iu = nlp.blocks()[nlp.blockOf(u.index, 0)].tangent_offset;
+  const double e = std::exp(w * dt), q = 1 + b * dt;
+  MatX<double> expected = MatX<double>::Zero(flat.numVariables(), flat.numVariables());
+  expected(ia, iu) = expected(iu, ia) = -lambda[0] * dt * e;
+  expected(iu, iu) = -lambda[0] * a * dt * dt * e;
+  expected(ib, ib) = -lambda[1] * (-2 * dt / (q * q * q));
+
+  const VecX<double> z = VecX<double>::Zero(flat.numVariables());
+  const MatX<double> H = denseHessian(flat, z, 1.0, lambda);
+  // Forward differences at step 1e-4 (sqrt of rtol 1e-8): truncation ~ 1e-4 x the third
+  // derivatives, CVODES noise ~ rtol / 1e-4. (This flow is smooth enough that CVODES keeps its
+  // step sequence under a 1.5e-8 step too; on cart-pole it does not, and Ipopt took 59 iterations
+  // at that step against 13 at 1e-4: tests/problems/test_solve.cpp.)
+  EXPECT_LT((H - expected).cwiseAbs().maxCoeff(), 1e-3 * expected.cwiseAbs().maxCoeff())
+      << "H =\n" << H << "\nexpected =\n" << expected;
 }
 
 // Options::threads: the instances are evaluated on several threads, each writing its own entries

@@ -29,6 +29,7 @@ class ArkodeIntegrator final : public Integrator {
   explicit ArkodeIntegrator(ArkodeOptions options = {});
   std::string name() const override { return "ArkodeIntegrator(DOPRI5)"; }
   bool isAdaptive() const override { return true; }
+  double jacobianNoise() const override { return options_.rtol; }
   const ArkodeOptions& options() const { return options_; }
 
  private:

@@ -34,6 +34,7 @@ class CvodesIntegrator final : public Integrator {
   explicit CvodesIntegrator(CvodesOptions options = {});
   std::string name() const override;
   bool isAdaptive() const override { return true; }
+  double jacobianNoise() const override { return options_.rtol; }
   const CvodesOptions& options() const { return options_; }
 
  private:

@@ -9,6 +9,7 @@
 // d = x_{k+1} ⊖ Φ(x_k, ...), the derivative w.r.t. the step inputs is D · (these blocks) with
 // D = ∂/∂ε [x_{k+1} ⊖ (Φ ⊕ ε)]|ε=0 (D = -I on Euclidean spaces; jetJacobian gives it elsewhere).
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -32,9 +33,14 @@ class Integrator {
  public:
   virtual ~Integrator() = default;
   virtual std::string name() const = 0;
-  /// True for error-controlled integrators (CVODES, ARKODE): their step is smooth in its inputs
-  /// only to within the tolerances, so finite differences of their Jacobians are noise.
+  /// True for error-controlled integrators (CVODES, ARKODE): their step sequence changes with the
+  /// inputs, so the step and its Jacobians are smooth in the inputs only to within the tolerances.
   virtual bool isAdaptive() const { return false; }
+  /// Relative size of that roughness in the step Jacobians: machine epsilon for a fixed-step
+  /// integrator (its Jacobians are the exact derivatives of a smooth map), the relative tolerance
+  /// for an adaptive one. Solvers that difference the Jacobians for second derivatives choose
+  /// their step from it (ocp::TermFunction::jacobianNoise).
+  virtual double jacobianNoise() const { return std::numeric_limits<double>::epsilon(); }
 
   /// x_next = Φ(x, u, p, dt) (resized to nx); if jac is not null, also the step Jacobians.
   /// Throws std::invalid_argument naming the argument for wrong sizes or non-finite x, u, p, dt,

@@ -3,6 +3,7 @@
 // and constraints. A term is written once as a functor templated on the scalar and differentiated
 // with Jets, or supplies its own Jacobians.
 
+#include <limits>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -45,6 +46,11 @@ class TermFunction {
   /// False when second derivatives carry no useful information (a distance between convex shapes,
   /// whose nearest points jump): solvers that build a Hessian leave this term's curvature out.
   virtual bool hasUsefulCurvature() const { return true; }
+  /// Relative accuracy of the Jacobians as functions of the arguments: machine epsilon for Jets
+  /// and exact analytic Jacobians, an adaptive integrator's tolerance for shooting defects it
+  /// integrates (its step sequence moves with the inputs). Solvers that difference the Jacobians
+  /// for a Hessian step by about its square root, where truncation and noise errors balance.
+  virtual double jacobianNoise() const { return std::numeric_limits<double>::epsilon(); }
 };
 
 namespace detail {
