@@ -121,13 +121,27 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
     int worst_row = -1;
     bool kkt_met = false;
     std::string failure;
+    VecX<double> last_dz, last_dlambda;
+    double last_fraction = 0.0;  // of the last Newton step still applied (0: none taken yet)
+    int halvings = 0;
     for (int it = 0;; ++it) {
       // A full Newton step may leave the region where the terms are defined (an integrator that
-      // fails, a negative mass): that rejects the attempt, not the solve.
+      // fails, a negative mass): halve it back towards the point that evaluated, up to
+      // max_halvings times; then the attempt (not the solve) fails.
       try {
         e = evaluate(flat, zero, lambda);
       } catch (const std::exception& err) {
-        failure = std::string("evaluation failed after ") + std::to_string(it) + " steps: " + err.what();
+        if (last_fraction > 0.0 && halvings < s.max_halvings) {
+          ++halvings;
+          last_fraction *= 0.5;
+          flat.recentre(-last_fraction * last_dz);
+          lambda -= last_fraction * last_dlambda;
+          --it;  // the same step, shorter
+          continue;
+        }
+        failure = std::string("evaluation failed after ") + std::to_string(it) + " steps" +
+                  (halvings > 0 ? " (the last one halved " + std::to_string(halvings) + " times)" : "") + ": " +
+                  err.what();
         break;
       }
       dual_error = 0.0;
@@ -277,6 +291,10 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
       // steps whenever it grew stalled the cart-pole's attempts that full steps finish in three).
       lambda += dlambda;
       flat.recentre(dz);
+      last_dz = std::move(dz);
+      last_dlambda = std::move(dlambda);
+      last_fraction = 1.0;
+      halvings = 0;
       ++result.iterations;
     }
     result.stationarity = dual_error;

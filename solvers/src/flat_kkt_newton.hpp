@@ -43,6 +43,9 @@ struct KktNewtonSettings {
   double optimality_tolerance = 1e-8;
   int max_iterations = 10;         ///< Newton steps per attempt
   int max_active_set_changes = 3;  ///< attempts after the first, each with a corrected active set
+  /// Halvings of a step whose point the terms cannot evaluate (they threw: a failed integration,
+  /// a negative mass). Steps that evaluate are always full.
+  int max_halvings = 8;
   double dual_regularization = 1e-10;  ///< ε: keeps dependent active rows solvable
   int threads = 1;                     ///< evaluation threads (FlatNlp::setThreads)
   /// Time left (s), checked before every step; null: no limit.

@@ -142,6 +142,35 @@ TEST(KktNewton, UsesTheResidualsCurvature) {
   EXPECT_NEAR(r.x[0][0], std::sqrt(1.5), 1e-11);
 }
 
+TEST(KktNewton, HalvesAStepTheTermsCannotEvaluate) {
+  // min x - log x + y  s.t.  y = 1: x* = 1 (f' = 1 - 1/x), λ = -1. Newton's step from x is
+  // x (1 - x): from 3.5 it lands on -5.25, where the cost throws (as a failed integration or a
+  // negative mass would). Halved twice it lands on 1.3125, and Newton goes on from there.
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 2);
+  p.addCost("barrier", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto c) {
+              using std::log;
+              if (!(in[0][0] > 0.0)) throw std::domain_error("log of a non-positive x");
+              c[0] = in[0][0] - log(in[0][0]) + in[0][1];
+            }));
+  p.addEquality("y_is_one", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][1] - 1.0; }));
+  const ocp::Transcription nlp(p);
+  KktNewtonSettings s = tight();
+  const KktNewtonResult r = kktNewton(nlp, pointAt(nlp, 3.5, 1.0), VecX<double>::Constant(1, -1.0),
+                                      constraintBounds(nlp), s);
+  ASSERT_TRUE(r.accepted) << r.outcome;
+  EXPECT_NEAR(r.x[0][0], 1.0, 1e-9);
+  EXPECT_NEAR(r.x[0][1], 1.0, 1e-12);
+  EXPECT_NEAR(r.lambda[0], -1.0, 1e-9);
+
+  s.max_halvings = 0;  // full steps only: the attempt ends at the point it cannot evaluate
+  const KktNewtonResult full = kktNewton(nlp, pointAt(nlp, 3.5, 1.0), VecX<double>::Constant(1, -1.0),
+                                         constraintBounds(nlp), s);
+  EXPECT_FALSE(full.accepted);
+  EXPECT_NE(full.outcome.find("log of a non-positive x"), std::string::npos) << full.outcome;
+}
+
 TEST(KktNewton, InconsistentActiveRowsAreRejectedByName) {
   // x = 0 and x = 1: no point satisfies both; Newton cannot reduce the residual and says where.
   Problem p(1);
