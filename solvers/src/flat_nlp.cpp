@@ -200,9 +200,9 @@ bool FlatNlp::instanceHessian(const HessianLayout& h, Point& x, std::vector<MatX
     const VecX<double> x_saved = x[b];
     const MatX<double> chain_saved = chain[b];
     for (int c = 0; c < block.ndx; ++c, ++col) {
-      // Forward differences of the analytic gradient, step ~ sqrt(eps) relative to z.
+      // Forward differences of the analytic gradient, step ~ sqrt(noise) relative to z.
       const double zc = z_[block.tangent_offset + c];
-      const double step = 1.5e-8 * std::max(1.0, std::abs(zc));
+      const double step = relative_step * std::max(1.0, std::abs(zc));
       VecX<double> zb = z_.segment(block.tangent_offset, block.ndx);
       zb[c] += step;
       x[b] = block.euclidean ? VecX<double>(reference_[b] + zb) : block.space->integrate(reference_[b], zb);

@@ -133,6 +133,24 @@ TEST_P(SolveNamedProblem, ReachesTheReference) {
   EXPECT_LE(r.max_violation, options.constraint_tolerance);
 }
 
+// CVODES shooting gives Ipopt's exact Hessian the dynamics' curvature (its sensitivity Jacobians
+// differenced at sqrt(rtol): FlatNlp::instanceHessian), so Newton converges as with RK4: 13 and 13
+// iterations. Without the curvature Ipopt fell back to L-BFGS (230 iterations); differenced at
+// 1.5e-8, CVODES' step-sequence noise took it to 59.
+TEST(IpoptWithCvodes, ConvergesInAboutRk4sIterations) {
+  const std::vector<std::string> names = solvers::solverNames();
+  if (std::find(names.begin(), names.end(), "ipopt") == names.end()) GTEST_SKIP() << "this build has no Ipopt backend";
+  auto solve = [](const std::string& integrator) {
+    const BuiltProblem built = findProblem("cart-pole").build({100, integrator});
+    return solvers::makeSolver("ipopt")->solve(*built.problem, solvers::Options{});
+  };
+  const solvers::Result rk4 = solve("rk4"), cvodes = solve("cvodes");
+  ASSERT_EQ(rk4.status, solvers::Status::Converged) << rk4.message;
+  ASSERT_EQ(cvodes.status, solvers::Status::Converged) << cvodes.message;
+  EXPECT_LE(cvodes.iterations, rk4.iterations + 5) << "rk4 " << rk4.iterations << ", cvodes " << cvodes.iterations;
+  EXPECT_NEAR(cvodes.cost, rk4.cost, 1e-3 * rk4.cost);  // the same swing, integrated differently
+}
+
 INSTANTIATE_TEST_SUITE_P(AllBackends, SolveNamedProblem, ::testing::ValuesIn(solveCases(false)), caseName);
 INSTANTIATE_TEST_SUITE_P(DISABLED_KnownFailures, SolveNamedProblem, ::testing::ValuesIn(solveCases(true)), caseName);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SolveNamedProblem);  // a build without any backend

@@ -267,10 +267,47 @@ TEST(FlatNlp, CvodesDefectHessianMatchesTheClosedForm) {
   const MatX<double> H = denseHessian(flat, z, 1.0, lambda);
   // Forward differences at step 1e-4 (sqrt of rtol 1e-8): truncation ~ 1e-4 x the third
   // derivatives, CVODES noise ~ rtol / 1e-4. (This flow is smooth enough that CVODES keeps its
-  // step sequence under a 1.5e-8 step too; on cart-pole it does not, and Ipopt took 59 iterations
-  // at that step against 13 at 1e-4: tests/problems/test_solve.cpp.)
+  // step sequence under a 1.5e-8 step too: the pendulum below is where the step matters.)
   EXPECT_LT((H - expected).cwiseAbs().maxCoeff(), 1e-3 * expected.cwiseAbs().maxCoeff())
       << "H =\n" << H << "\nexpected =\n" << expected;
+}
+
+// The CVODES defect's Hessian at the sqrt(rtol) step against an independent one: a pendulum swung
+// for 1 s (tens of CVODES steps), the reference the same defect with RK4 on 400 sub-steps (exact
+// Jet Jacobians, truncation ~1e-11) differenced at 1.5e-8. Worst of 60 points: ~1e-4 relative
+// (the truncation of the larger step; on this smooth flow a 1.5e-8 step happens to give 1e-5, but
+// on cart-pole's 100 intervals it cost Ipopt 59 iterations against 13: tests/problems).
+TEST(FlatNlp, CvodesDefectHessianMatchesAFineRk4) {
+  auto lagrangianHessian = [](std::shared_ptr<const Integrator> integrator, double angle, double rate, double torque) {
+    using namespace ocp;
+    Problem p(1);
+    const auto x = p.addState("x", 2, {"angle", "rate"});
+    const auto u = p.addInput("u", 1);
+    p.setTimeStep(1.0);
+    p.setDynamics(x, u,
+                  makeOde(std::make_shared<EuclideanSpace>(2), 1, 0,
+                          [](const auto& xs, const auto& us, const auto&, auto& xdot) {
+                            using std::sin;
+                            xdot[0] = xs[1];
+                            xdot[1] = -sin(xs[0]) + us[0];
+                          }),
+                  std::move(integrator));
+    p.setInitialGuess(x, NodeSet::all(), Eigen::Vector2d(angle, rate));
+    p.setInitialGuess(u, NodeSet::inputs(), VecX<double>::Constant(1, torque));
+    const Transcription nlp(p);
+    FlatNlp flat(nlp, nlp.initialPoint());
+    return denseHessian(flat, VecX<double>::Zero(flat.numVariables()), 1.0, Eigen::Vector2d(0.7, -1.1));
+  };
+  const auto rk4 = std::make_shared<RungeKutta4>(400);
+  const auto cvodes = std::make_shared<CvodesIntegrator>();
+  double worst = 0.0;
+  for (int k = 0; k < 60; ++k) {
+    const double angle = 0.3 + 0.021 * k, rate = 0.5 - 0.013 * k, torque = 0.2 + 0.007 * k;
+    const MatX<double> reference = lagrangianHessian(rk4, angle, rate, torque);
+    const MatX<double> H = lagrangianHessian(cvodes, angle, rate, torque);
+    worst = std::max(worst, (H - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 2e-3);
 }
 
 // Options::threads: the instances are evaluated on several threads, each writing its own entries
