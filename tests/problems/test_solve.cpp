@@ -31,11 +31,12 @@ bool knownFailure(const SolveCase& c) {
       // local error, and at N = 200 it costs 58.0829 against Ipopt's 58.8181
       // (tests/oracle/test_cart_pole_replay.cpp). Kelly's figure is a local optimum.
       {"cart-pole", "ceres", "rk4"},
-      // Converges (25 outer iterations, 178 s, violation 2.0e-7) to the same cheaper local optimum as
-      // rk4: 58.22498, error 1.04e-2 (was: time limit after 7 outer iterations, cost 49.59).
+      // Converges (12 outer iterations, 81 s, violation 3.3e-7; 25 / 178 s before the CVODES defects
+      // gave the Newton phase their curvature) to the same cheaper local optimum as rk4: 58.22496,
+      // error 1.04e-2 (was: time limit after 7 outer iterations, cost 49.59).
       {"cart-pole", "ceres", "cvodes"},
-      // Time limit (300 s, 42 outer iterations): h(T) = 1.012416 (error 4.1e-4, inside the 1e-3) but
-      // violation 1.3e-5; 600 s reach 1.012418 at 3.5e-9 without the stop test holding. With rk4 the
+      // Time limit (300 s, 55 outer iterations; 42 before the CVODES curvature): h(T) = 1.012418
+      // (error 4.1e-4, inside the 1e-3), violation 2.2e-9, the stop test not holding. With rk4 the
       // same backend converges (h(T) = 1.0128369, 69 outer iterations, 8.8 s) since the bound passes
       // and the penalty growth of 3 (it was "infeasible", h = 1.336, the penalties at their cap).
       {"goddard", "ceres", "cvodes"},
