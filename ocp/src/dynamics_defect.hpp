@@ -35,6 +35,9 @@ class DiscreteDefect final : public TermFunction {
   int outputSize() const override { return space_->ndx(); }
   void evaluate(const TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override;
   void evaluate(const TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override;
+  // x_{k+1} ⊖ F is as curved, and its Jacobians as accurate, as F.
+  bool hasUsefulCurvature() const override { return F_->hasUsefulCurvature(); }
+  double jacobianNoise() const override { return F_->jacobianNoise(); }
 
  private:
   template <class S>

@@ -152,6 +152,50 @@ TEST(IpoptBackend, ExactHessianConvergesInFewerIterationsThanLbfgs) {
   EXPECT_THROW(makeIpoptSolver("newton"), std::invalid_argument);
 }
 
+/// The exact step of the double integrator, x+ = (p + dt v + dt² u / 2, v + dt u), as discrete
+/// dynamics that declare whether their curvature is usable (a simulator step or a model with kinks
+/// would not be).
+class DiscreteDoubleIntegratorStep final : public ocp::TermFunction {
+ public:
+  explicit DiscreteDoubleIntegratorStep(bool useful_curvature) : useful_curvature_(useful_curvature) {}
+  int outputSize() const override { return 2; }
+  void evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override { eval(in, out); }
+  void evaluate(const ocp::TermArgs<Jet>& in, Eigen::Ref<VecX<Jet>> out) const override { eval(in, out); }
+  bool hasUsefulCurvature() const override { return useful_curvature_; }
+
+ private:
+  template <class S>
+  static void eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) {
+    const auto& x = in[0];
+    const auto& u = in[1];
+    out[0] = x[0] + in.dt * x[1] + 0.5 * in.dt * in.dt * u[0];
+    out[1] = x[1] + in.dt * u[0];
+  }
+  bool useful_curvature_;
+};
+
+// Dynamics without usable curvature: Ipopt's exact Hessian would miss their part, so the backend
+// runs L-BFGS for the problem and says so; with curvature it keeps the exact Hessian. Both reach
+// the exact discrete optimum 12 N² / (N² − 1) (the step is exact for piecewise-constant u).
+TEST(IpoptBackend, DynamicsWithoutCurvatureRunWithLimitedMemory) {
+  for (bool useful : {false, true}) {
+    const int N = 20;
+    ocp::Problem p(N);
+    auto x = p.addState("x", 2, {"pos", "vel"});
+    auto u = p.addInput("u", 1);
+    p.setTimeStep(1.0 / N);
+    p.setDiscreteDynamics(x, {x, u}, std::make_shared<DiscreteDoubleIntegratorStep>(useful));
+    p.setInitialState(x, Eigen::Vector2d(0, 0));
+    p.setFinalState(x, Eigen::Vector2d(1, 0));
+    p.addResidual("effort", ocp::NodeSet::inputs(), {u},
+                  ocp::makeTerm(1, [](const auto& in, auto r) { r[0] = in[0][0] * std::sqrt(in.dt); }));
+    const Result r = makeIpoptSolver()->solve(p, tightOptions());
+    ASSERT_EQ(r.status, Status::Converged) << r.message;
+    EXPECT_NEAR(r.cost, test::doubleIntegratorEnergyOptimum(N), 1e-6);
+    EXPECT_EQ(r.message.find("limited-memory Hessian") != std::string::npos, !useful) << r.message;
+  }
+}
+
 TEST(IpoptBackend, WallClockLimitIsReportedAsTimeLimit) {
   Options o = tightOptions();
   o.max_time_s = 1e-6;  // passed at the first callback
