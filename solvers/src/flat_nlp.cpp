@@ -191,7 +191,8 @@ bool FlatNlp::instanceHessian(const HessianLayout& h, Point& x, std::vector<MatX
   }
   H.setZero(h.size(), h.size());
   // sqrt(eps) for exact Jacobians; sqrt(rtol) for an adaptive integrator's, whose Jacobians move
-  // by ~rtol when its step sequence does (1e-4 at rtol 1e-8: a step of 1e-8 would give O(1) noise).
+  // by ~rtol when its step sequence does (1e-4 at rtol 1e-8; at 1.5e-8 Ipopt needed 59 iterations
+  // on cart-pole with CVODES instead of 13).
   const double relative_step = std::max(1.5e-8, std::sqrt(term.function->jacobianNoise()));
   const VecX<double> base = instanceGradient(h, at, obj_factor, lambda);
   int col = 0;
