@@ -152,6 +152,23 @@ TEST(IpoptWithCvodes, ConvergesInAboutRk4sIterations) {
   EXPECT_NEAR(cvodes.cost, rk4.cost, 1e-3 * rk4.cost);  // the same swing, integrated differently
 }
 
+// ARKODE (DOPRI5) is off the grid above; its shooting defects take the same path (variational
+// Jacobians differenced at sqrt(rtol)). With L-BFGS Ipopt needed 192 iterations on cart-pole and hit
+// the 500-iteration limit on goddard (h(T) = 1.010438); with the curvature 13 and 27.
+TEST(IpoptWithArkode, ReachesTheReferencesInNewtonsIterations) {
+  const std::vector<std::string> names = solvers::solverNames();
+  if (std::find(names.begin(), names.end(), "ipopt") == names.end()) GTEST_SKIP() << "this build has no Ipopt backend";
+  for (const std::string problem : {"cart-pole", "goddard"}) {
+    const BuiltProblem built = findProblem(problem).build({100, "arkode"});
+    const solvers::Result r = solvers::makeSolver("ipopt")->solve(*built.problem, solvers::Options{});
+    ASSERT_EQ(r.status, solvers::Status::Converged) << problem << ": " << r.message;
+    ASSERT_TRUE(built.reference.has_value());
+    const double measured = built.quantity(built.reference->quantity, r.solution);
+    EXPECT_LE(built.reference->error(measured), built.reference->tolerance) << problem << ": " << measured;
+    EXPECT_LE(r.iterations, 40) << problem;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllBackends, SolveNamedProblem, ::testing::ValuesIn(solveCases(false)), caseName);
 INSTANTIATE_TEST_SUITE_P(DISABLED_KnownFailures, SolveNamedProblem, ::testing::ValuesIn(solveCases(true)), caseName);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SolveNamedProblem);  // a build without any backend
