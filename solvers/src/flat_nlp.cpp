@@ -221,7 +221,7 @@ void FlatNlp::hessianValues(const double* z, double obj_factor, const double* la
   std::fill(values, values + hess_rows_.size(), 0.0);
   // Each worker moves blocks of its own copy of the point; each instance writes its own entries.
   const int count = static_cast<int>(hessian_layout_.size());
-  const int workers = std::clamp(threads_, 1, std::max(1, count));  // as parallelFor clamps
+  const int workers = parallelWorkers(count, threads_);
   std::vector<Point> xs(workers, x_);
   std::vector<std::vector<MatX<double>>> chains(workers, chain_);
   parallelFor(count, workers, [&](int k, int worker) {

@@ -14,9 +14,13 @@
 
 namespace marmot::solvers::detail {
 
+/// The number of workers parallelFor(count, threads, ...) runs (worker indices 0 .. this - 1), for
+/// callers that keep per-worker state.
+inline int parallelWorkers(int count, int threads) { return std::clamp(threads, 1, std::max(1, count)); }
+
 template <class Body>
 void parallelFor(int count, int threads, const Body& body) {
-  const int workers = std::clamp(threads, 1, std::max(1, count));
+  const int workers = parallelWorkers(count, threads);
   if (workers == 1) {
     for (int i = 0; i < count; ++i) body(i, 0);
     return;

@@ -59,9 +59,12 @@ bool knownFailure(const SolveCase& c) {
   return false;
 }
 
-std::vector<SolveCase> allSolveCases() {
+bool has(const std::string& solver) {
   const std::vector<std::string> available = solvers::solverNames();
-  auto has = [&](const std::string& s) { return std::find(available.begin(), available.end(), s) != available.end(); };
+  return std::find(available.begin(), available.end(), solver) != available.end();
+}
+
+std::vector<SolveCase> allSolveCases() {
   std::vector<SolveCase> cases;
   for (const std::string integrator : {"rk4", "cvodes"}) {
     for (const std::string solver : {"ceres", "ipopt"}) {
@@ -139,8 +142,7 @@ TEST_P(SolveNamedProblem, ReachesTheReference) {
 // iterations. Without the curvature Ipopt fell back to L-BFGS (230 iterations); differenced at
 // 1.5e-8, CVODES' step-sequence noise took it to 59.
 TEST(IpoptWithCvodes, ConvergesInAboutRk4sIterations) {
-  const std::vector<std::string> names = solvers::solverNames();
-  if (std::find(names.begin(), names.end(), "ipopt") == names.end()) GTEST_SKIP() << "this build has no Ipopt backend";
+  if (!has("ipopt")) GTEST_SKIP() << "this build has no Ipopt backend";
   auto solve = [](const std::string& integrator) {
     const BuiltProblem built = findProblem("cart-pole").build({100, integrator});
     return solvers::makeSolver("ipopt")->solve(*built.problem, solvers::Options{});
@@ -156,8 +158,7 @@ TEST(IpoptWithCvodes, ConvergesInAboutRk4sIterations) {
 // Jacobians differenced at sqrt(rtol)). With L-BFGS Ipopt needed 192 iterations on cart-pole and hit
 // the 500-iteration limit on goddard (h(T) = 1.010438); with the curvature 13 and 27.
 TEST(IpoptWithArkode, ReachesTheReferencesInNewtonsIterations) {
-  const std::vector<std::string> names = solvers::solverNames();
-  if (std::find(names.begin(), names.end(), "ipopt") == names.end()) GTEST_SKIP() << "this build has no Ipopt backend";
+  if (!has("ipopt")) GTEST_SKIP() << "this build has no Ipopt backend";
   for (const std::string problem : {"cart-pole", "goddard"}) {
     const BuiltProblem built = findProblem(problem).build({100, "arkode"});
     const solvers::Result r = solvers::makeSolver("ipopt")->solve(*built.problem, solvers::Options{});
