@@ -26,7 +26,10 @@
 // least-squares multipliers, μ = warm_start_penalty and its active bounds locked.
 //
 // Stop: Converged when max violation <= constraint_tolerance, Ceres converged, the active set of
-// bounds did not change and the first-order cost error |λᵀ r| of the multiplier estimate is below
+// bounds did not change, the point passes the independent first-order check (checkFirstOrder in
+// kkt_multipliers.hpp: Ceres also "converges" on its step tolerance, and on MARM it did so at
+// points 2-6x above that check's loose limit), and the first-order cost error |λᵀ r| of the
+// multiplier estimate is below
 // CeresSettings::cost_accuracy (at most max_polish_iterations more outer iterations for that; the
 // inner solves stop on the gradient, not on Ceres' relative cost change, which halted them early
 // against the AL's constant and left the multipliers creeping); Infeasible when
@@ -310,7 +313,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   int stalled = 0, ceres_iterations = 0, polish_iterations = 0;
   double previous_cost_error = std::numeric_limits<double>::infinity();
   double ceres_gradient = std::numeric_limits<double>::quiet_NaN();
-  std::string last_report, reason;
+  std::string last_report, reason, first_order_note;
   result.status = Status::IterationLimit;
   reason = "reached max_iterations = " + std::to_string(options.max_iterations) + " outer iterations";
   bool done = false;
@@ -400,7 +403,15 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
                          << " aset=" << active_set_changed << " locked=" << active_bounds.lockedCount()
                          << " t=" << elapsed() << " nv=" << counts.values << " nj=" << counts.jacobians << " | " << last_report << "\n";
     const bool feasible_and_stationary = violation <= tol && inner_converged && !active_set_changed;
-    if (feasible_and_stationary && accurate) {
+    // Ceres also "converges" on its step tolerance: an answer is Converged only if it is
+    // first-order stationary (least-squares multipliers); otherwise the outer loop goes on.
+    auto firstOrder = [&](const char* what) {
+      const detail::FirstOrderCheck fo = detail::checkFirstOrder(nlp, x, bounds, tol, options.optimality_tolerance);
+      if (debug) log << "[ceres] k=" << k << " " << what << ": " << fo.describe() << "\n";
+      first_order_note = fo.describe();
+      return fo.ok();
+    };
+    if (feasible_and_stationary && accurate && firstOrder("stop test")) {
       result.status = Status::Converged;
       reason = "converged";
       break;
@@ -417,7 +428,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     // Polishing: feasible, but the multipliers still move the cost; a noisy term (an adaptive
     // integrator) can keep the estimate from reaching cost_accuracy, so the polish is bounded.
     const bool accuracy_stalled = feasible_and_stationary && cost_error > 0.25 * previous_cost_error;
-    if (feasible_and_stationary && ++polish_iterations > settings_.max_polish_iterations) {
+    if (feasible_and_stationary && ++polish_iterations > settings_.max_polish_iterations && firstOrder("polish")) {
       result.status = Status::Converged;
       reason = "converged (feasible and stationary; after " + std::to_string(settings_.max_polish_iterations) +
                " polishing iterations the first-order cost error estimate is " + format(cost_error) +
@@ -453,7 +464,8 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   std::ostringstream msg;
   msg << reason << "; " << result.iterations << " outer / " << ceres_iterations << " Ceres iterations, max violation "
       << format(violation) << " (tolerance " << format(tol) << "), stationarity (projected |grad L|_inf) " << format(stationarity)
-      << ", " << active_bounds.lockedCount() << " coordinates on an active bound; " << counts.values
+      << (first_order_note.empty() ? "" : ", " + first_order_note) << ", " << active_bounds.lockedCount()
+      << " coordinates on an active bound; " << counts.values
       << " value and " << counts.jacobians << " Jacobian evaluations of the terms";
   if (newton_attempts > 0)
     msg << "; Newton on the active set: " << newton_attempts << " tries, " << newton_steps << " steps, last: " << newton_outcome;

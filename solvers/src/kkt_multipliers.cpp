@@ -2,6 +2,7 @@
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <cstdio>
 
 namespace marmot::solvers::detail {
 
@@ -175,6 +176,19 @@ Stationarity projectedStationarity(const ocp::Transcription& nlp, const ocp::Tra
     return BoundSide::Inside;
   });
   return out;
+}
+
+FirstOrderCheck checkFirstOrder(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
+                                const ConstraintBounds& bounds, double constraint_tolerance,
+                                double optimality_tolerance) {
+  const Stationarity st = projectedStationarity(nlp, x, bounds, std::max(constraint_tolerance, 1e-8));
+  return {st.value, std::max(optimality_tolerance, 1e-2 * std::max(1.0, st.gradient))};
+}
+
+std::string FirstOrderCheck::describe() const {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "first-order stationarity %.3g (limit %.3g: least-squares multipliers)", value, limit);
+  return buf;
 }
 
 }  // namespace marmot::solvers::detail

@@ -59,4 +59,20 @@ struct Stationarity {
 Stationarity projectedStationarity(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
                                    const ConstraintBounds& bounds, double active_tolerance);
 
+/// Whether a solver's stop is a first-order point, judged independently of the solver: the
+/// projected Lagrangian gradient with least-squares multipliers (projectedStationarity, rows and
+/// bounds active within constraint_tolerance) at most max(optimality_tolerance, 1e-2 max(1, |∇f|∞)).
+/// Real answers measured 6e-9 to 2.3e-5 (SLSQP on the named problems), 1.7e-4 relative (MMA on
+/// HS071, a first-order method); a stalled SLSQP 4.95. Loose on purpose: it catches stops that are
+/// not optima (NLopt's ftol/xtol stops, Ceres' step-tolerance stop), not answers of low accuracy.
+struct FirstOrderCheck {
+  double value = 0.0;  ///< the projected gradient
+  double limit = 0.0;
+  bool ok() const { return value <= limit; }
+  std::string describe() const;  ///< "first-order stationarity V (limit L: least-squares multipliers)"
+};
+FirstOrderCheck checkFirstOrder(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
+                                const ConstraintBounds& bounds, double constraint_tolerance,
+                                double optimality_tolerance);
+
 }  // namespace marmot::solvers::detail

@@ -189,12 +189,6 @@ void setTolerances(nlopt::opt& o, const Options& options) {
   o.set_xtol_rel(options.step_tolerance);
 }
 
-/// A stop is Converged when the projected Lagrangian gradient (least-squares multipliers) is below
-/// this times max(1, |∇f|∞), or below Options::optimality_tolerance. NLopt's algorithms have no
-/// stationarity test of their own. Their real answers measured 6e-9 to 2.3e-5 (SLSQP on the named
-/// problems) and 1.7e-4 relative (MMA on HS071, a first-order method); a stalled SLSQP 4.95. Loose
-/// on purpose: it catches stops that are not optima, not answers of low accuracy.
-constexpr double kStationarityTolerance = 1e-2;
 
 std::string number(double v) {
   char buf[32];
@@ -341,14 +335,10 @@ class NloptSolver final : public Solver {
       // NLopt's ftol/xtol stops also end a stalled line search (SLSQP on Goddard from a coasting
       // guess: 4 iterations, "converged" with a stationarity of 4.95 against 2e-5 for its real
       // answers): an answer is Converged only if it is first-order stationary.
-      const detail::Stationarity st = detail::projectedStationarity(
-          nlp, x, detail::constraintBounds(nlp), std::max(options.constraint_tolerance, 1e-8));
-      const double limit = std::max(options.optimality_tolerance, kStationarityTolerance * std::max(1.0, st.gradient));
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "; first-order stationarity %.3g (limit %.3g: least-squares multipliers)", st.value,
-                    limit);
-      reason += buf;
-      if (!(st.value <= limit)) {
+      const detail::FirstOrderCheck first_order = detail::checkFirstOrder(
+          nlp, x, detail::constraintBounds(nlp), options.constraint_tolerance, options.optimality_tolerance);
+      reason += "; " + first_order.describe();
+      if (!first_order.ok()) {
         result.status = Status::NotConverged;
         reason += ", above the limit: the stop is not a local optimum";
       }

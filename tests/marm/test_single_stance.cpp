@@ -3,7 +3,7 @@
 // pivot guess, every term's Jacobian against finite differences), then a solve with the default
 // backend: converged within every limit, and the dumped trajectory's inverse dynamics consistent
 // with dynamics/ (tau recomputed from q, v, a, f; free-flyer rows below 1e-6), and the trajectory
-// streamed into the MuJoCo robot by the executor.
+// streamed into the MuJoCo robot by the executor (the Ceres backend: test_single_stance_ceres.cpp).
 //
 // Building runs the start-posture search (a few small Ipopt solves); each TEST builds once.
 #include <gtest/gtest.h>
