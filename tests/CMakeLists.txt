@@ -5,21 +5,23 @@ include(GoogleTest)
 # skip with a message when the folder is absent (a user's clone).
 get_filename_component(MARMOT_SHARED_ROBOTS_DIR "${PROJECT_SOURCE_DIR}/../shared/robots" ABSOLUTE)
 
-# marmot_add_test(name SOURCES ... [LIBS ...] [SERIAL] [TIMEOUT s]): SERIAL runs the test's cases
-# alone (no other test in parallel), for real-time tests whose deadlines a busy second core would
-# break; TIMEOUT is each case's ctest limit (default 600 s).
+# marmot_add_test(name SOURCES ... [LIBS ...] [SERIAL] [LONG]): SERIAL runs the test's cases alone
+# (no other test in parallel), for real-time tests whose deadlines a busy second core would break.
+# LONG is for cases that take minutes: a 1500 s limit instead of 600 s, and a high ctest COST so
+# that they start first and the rest of the suite runs beside them (the suite's wall time is then
+# about the longest case's, not the other cases' plus it).
 function(marmot_add_test name)
-  cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
-  if(NOT ARG_TIMEOUT)
-    set(ARG_TIMEOUT 600)
-  endif()
+  cmake_parse_arguments(ARG "SERIAL;LONG" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE marmot_test_support ${ARG_LIBS} GTest::gtest_main)
-  set(extra)
-  if(ARG_SERIAL)
-    set(extra RUN_SERIAL TRUE)
+  set(extra TIMEOUT 600)
+  if(ARG_LONG)
+    set(extra TIMEOUT 1500 COST 100000)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT} ${extra})
+  if(ARG_SERIAL)
+    list(APPEND extra RUN_SERIAL TRUE)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${extra})
 endfunction()
 
 add_subdirectory(support)

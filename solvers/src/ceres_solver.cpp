@@ -34,6 +34,8 @@
 // inner solves stop on the gradient, not on Ceres' relative cost change, which halted them early
 // against the AL's constant and left the multipliers creeping); Infeasible when
 // every violated row is at the penalty cap and the violation stalls for two outer iterations;
+// NotConverged when three outer iterations in a row leave a feasible point that fails the
+// first-order check where it was;
 // IterationLimit / TimeLimit; NumericalFailure when Ceres fails.
 
 #include <ceres/ceres.h>
@@ -310,10 +312,11 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
 
   VecX<double> previous_rows = VecX<double>::Constant(m, std::numeric_limits<double>::infinity());
   double previous_violation = std::numeric_limits<double>::infinity();
-  int stalled = 0, ceres_iterations = 0, polish_iterations = 0;
+  int stalled = 0, frozen = 0, ceres_iterations = 0, polish_iterations = 0;
   double previous_cost_error = std::numeric_limits<double>::infinity();
   double ceres_gradient = std::numeric_limits<double>::quiet_NaN();
   std::string last_report, reason, first_order_note;
+  bool first_order_failed = false;  // in this outer iteration
   result.status = Status::IterationLimit;
   reason = "reached max_iterations = " + std::to_string(options.max_iterations) + " outer iterations";
   bool done = false;
@@ -409,8 +412,10 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
       const detail::FirstOrderCheck fo = detail::checkFirstOrder(nlp, x, bounds, tol, options.optimality_tolerance);
       if (debug) log << "[ceres] k=" << k << " " << what << ": " << fo.describe() << "\n";
       first_order_note = fo.describe();
+      first_order_failed = !fo.ok();
       return fo.ok();
     };
+    first_order_failed = false;
     if (feasible_and_stationary && accurate && firstOrder("stop test")) {
       result.status = Status::Converged;
       reason = "converged";
@@ -455,6 +460,15 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
       result.status = Status::Infeasible;
       reason = "locally infeasible: the penalty is at its cap " + format(settings_.max_penalty) +
                " and the constraint violation stalled at " + format(violation);
+      break;
+    }
+    // Feasible, the inner solves no longer move the point (Ceres' step tolerance ends each at once)
+    // and the first-order check fails: the outer loop cannot change that.
+    frozen = (rec.step == 0.0 && violation <= tol && first_order_failed) ? frozen + 1 : 0;
+    if (frozen >= 3) {
+      result.status = Status::NotConverged;
+      reason = "stalled: " + std::to_string(frozen) + " outer iterations without a step at a feasible point whose " +
+               first_order_note + " is above its limit";
       break;
     }
     previous_rows = rows;

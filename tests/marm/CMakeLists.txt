@@ -22,5 +22,5 @@ endif()
 
 marmot_add_test(test_marm_single_stance SOURCES test_single_stance.cpp LIBS marmot::problems marmot::executor)
 marmot_add_test(test_marm_scenarios SOURCES test_marm_scenarios.cpp LIBS marmot::problems)
-# Minutes of Ceres on the N = 30 problem: a longer limit than the suite's 600 s.
-marmot_add_test(test_marm_single_stance_ceres SOURCES test_single_stance_ceres.cpp LIBS marmot::problems TIMEOUT 1200)
+# Minutes of Ceres and Ipopt on the N = 30 problem.
+marmot_add_test(test_marm_single_stance_ceres SOURCES test_single_stance_ceres.cpp LIBS marmot::problems LONG)

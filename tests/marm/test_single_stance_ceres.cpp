@@ -1,6 +1,6 @@
 // The Ceres backend on the MARM single stance under 1 g at the registry's size (N = 30): it
-// converges within every limit of the report, and Ipopt started from its answer stays at its cost.
-// Its own executable: the solve takes minutes, so it gets a longer ctest limit (CMakeLists.txt).
+// converges within every limit of the report, to the optimum Ipopt finds from the same guess.
+// Its own executable: the solves take minutes, so it is a LONG test (tests/CMakeLists.txt).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -16,13 +16,12 @@ namespace {
 // Issue 4: `marmot solve marm-single-stance-1g --solver ceres` converges at the scenario's N = 30.
 // Measured: 30 outer iterations, the last a Newton phase that ends on a KKT point, 270-360 s, cost
 // 0.04087601 against Ipopt's 0.04087605 from its own start (docs/benchmarks.md, "Ceres on the MARM
-// scenarios at their registry sizes"). The oracle here is Ipopt warm-started from the Ceres
-// answer: a first-order point of the problem keeps Ipopt at its cost.
-TEST(SingleStance, CeresConvergesAtTheRegistrySizeToAnAnswerIpoptKeeps) {
+// scenarios at their registry sizes").
+TEST(SingleStance, CeresConvergesAtTheRegistrySizeToIpoptsOptimum) {
   const problems::ProblemSpec& spec = problems::findProblem("marm-single-stance-1g");
   const problems::BuiltProblem built = spec.build({spec.default_nodes, ""});
   solvers::Options options;
-  options.max_time_s = 900;  // measured 270-360 s here; the test's ctest limit is 1200 s
+  options.max_time_s = 900;  // measured 270-360 s alone, 544 s beside a build; the ctest limit is 1500 s
   const solvers::Result r = solvers::makeSolver("ceres")->solve(*built.problem, options);
   std::cout << "[ ceres    ] " << solvers::toString(r.status) << " cost " << r.cost << " violation " << r.max_violation
             << " outer iterations " << r.iterations << " time " << r.time_s << " s\n";
@@ -38,14 +37,17 @@ TEST(SingleStance, CeresConvergesAtTheRegistrySizeToAnAnswerIpoptKeeps) {
     EXPECT_TRUE(row.within()) << row.group << " / " << row.name << ": " << row.value << " vs " << row.limit;
   EXPECT_TRUE(report.withinLimits());
 
-  solvers::Options check;
-  check.max_time_s = 120;
-  const solvers::Result ipopt = solvers::makeSolver("ipopt")->solve(*built.problem, check, &r.solution);
-  std::cout << "[ ipopt    ] from the Ceres answer: " << solvers::toString(ipopt.status) << " cost " << ipopt.cost
-            << " iterations " << ipopt.iterations << "\n";
+  // The oracle: Ipopt from the same guess. (Warm-started from the Ceres answer it is no quicker: the
+  // interior-point method first pushes the iterate off the active bounds; measured: time limit
+  // after 87 iterations, 120 s, violation 7e-3 there.)
+  solvers::Options reference;
+  reference.max_time_s = 300;  // measured 49 s alone
+  const solvers::Result ipopt = solvers::makeSolver("ipopt")->solve(*built.problem, reference);
+  std::cout << "[ ipopt    ] " << solvers::toString(ipopt.status) << " cost " << ipopt.cost << " iterations "
+            << ipopt.iterations << " time " << ipopt.time_s << " s\n";
   ASSERT_EQ(ipopt.status, solvers::Status::Converged) << ipopt.message;
-  // The cost may drop by what the violation allows (first order: |λ| x 1e-6); 1e-5 relative.
-  EXPECT_NEAR(ipopt.cost, r.cost, 1e-5 * r.cost);
+  // The same optimum: 0.04087601 (Ceres) and 0.04087605 (Ipopt) measured, 9e-7 apart.
+  EXPECT_NEAR(r.cost, ipopt.cost, 1e-5 * ipopt.cost);
 }
 
 }  // namespace
