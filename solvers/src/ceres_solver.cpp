@@ -45,6 +45,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "ceres_bounds.hpp"
@@ -316,7 +317,6 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   double previous_cost_error = std::numeric_limits<double>::infinity();
   double ceres_gradient = std::numeric_limits<double>::quiet_NaN();
   std::string last_report, reason, first_order_note;
-  bool first_order_failed = false;  // in this outer iteration
   result.status = Status::IterationLimit;
   reason = "reached max_iterations = " + std::to_string(options.max_iterations) + " outer iterations";
   bool done = false;
@@ -408,14 +408,16 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     const bool feasible_and_stationary = violation <= tol && inner_converged && !active_set_changed;
     // Ceres also "converges" on its step tolerance: an answer is Converged only if it is
     // first-order stationary (least-squares multipliers); otherwise the outer loop goes on.
+    // Computed at most once per outer iteration (the stop test and the polish read the same x).
+    std::optional<detail::FirstOrderCheck> first_order;
     auto firstOrder = [&](const char* what) {
-      const detail::FirstOrderCheck fo = detail::checkFirstOrder(nlp, x, bounds, tol, options.optimality_tolerance);
-      if (debug) log << "[ceres] k=" << k << " " << what << ": " << fo.describe() << "\n";
-      first_order_note = fo.describe();
-      first_order_failed = !fo.ok();
-      return fo.ok();
+      if (!first_order) {
+        first_order = detail::checkFirstOrder(nlp, x, bounds, tol, options.optimality_tolerance);
+        first_order_note = first_order->describe();
+        if (debug) log << "[ceres] k=" << k << " " << what << ": " << first_order_note << "\n";
+      }
+      return first_order->ok();
     };
-    first_order_failed = false;
     if (feasible_and_stationary && accurate && firstOrder("stop test")) {
       result.status = Status::Converged;
       reason = "converged";
@@ -464,7 +466,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     }
     // Feasible, the inner solves no longer move the point (Ceres' step tolerance ends each at once)
     // and the first-order check fails: the outer loop cannot change that.
-    frozen = (rec.step == 0.0 && violation <= tol && first_order_failed) ? frozen + 1 : 0;
+    frozen = (rec.step == 0.0 && violation <= tol && first_order && !first_order->ok()) ? frozen + 1 : 0;
     if (frozen >= 3) {
       result.status = Status::NotConverged;
       reason = "stalled: " + std::to_string(frozen) + " outer iterations without a step at a feasible point whose " +

@@ -189,7 +189,6 @@ void setTolerances(nlopt::opt& o, const Options& options) {
   o.set_xtol_rel(options.step_tolerance);
 }
 
-
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
