@@ -65,6 +65,13 @@ void Distances(benchmark::State& state) {
     benchmark::DoNotOptimize(data.distances.data());
   }
   state.counters["pairs"] = cm.numPairs();
+  // Pairs closer than the activation distance: FCL's share, which no far-field cull can remove.
+  double near = 0;
+  for (const auto& q : f.postures) {
+    marmot::constraints::computeDistances(cm, data, q);
+    for (const auto& d : data.distances) near += d.distance < cm.activationDistance();
+  }
+  state.counters["near_field"] = near / f.postures.size();
   state.SetLabel(state.range(0) ? "exact nearest points" : "GJK points");
 }
 

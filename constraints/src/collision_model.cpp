@@ -349,6 +349,18 @@ CollisionData::~CollisionData() = default;
 CollisionData::CollisionData(CollisionData&&) noexcept = default;
 CollisionData& CollisionData::operator=(CollisionData&&) noexcept = default;
 
+namespace {
+/// True if two geometries are provably at least `cap` apart: their bounding spheres, then their
+/// bounding capsules (elongated links: a sphere about a 0.55 m tube reaches 0.28 m sideways).
+bool farApart(const CollisionGeometry& a, const SE3<double>& oMa, double radius_a, const CollisionGeometry& b,
+              const SE3<double>& oMb, double radius_b, double cap) {
+  if ((oMa.p - oMb.p).norm() - radius_a - radius_b >= cap) return true;
+  const detail::BoundingCapsule ca = detail::boundingCapsule(a.shape), cb = detail::boundingCapsule(b.shape);
+  const Vec3<double> ha = oMa.R * ca.half_axis, hb = oMb.R * cb.half_axis;
+  return detail::segmentDistance(oMa.p - ha, oMa.p + ha, oMb.p - hb, oMb.p + hb) - ca.radius - cb.radius >= cap;
+}
+}  // namespace
+
 void computeDistances(const CollisionModel& model, CollisionData& data, ConstVecRef<double> q) {
   const Model& m = model.model();
   if (q.size() != m.nq)
@@ -370,8 +382,8 @@ void computeDistances(const CollisionModel& model, CollisionData& data, ConstVec
     const CollisionGeometry& a = geometries[p.first];
     const CollisionGeometry& b = geometries[p.second];
     SignedDistance& d = data.distances[k];
-    if (std::isfinite(cap) && (data.oMg[p.first].p - data.oMg[p.second].p).norm() - model.boundingRadius(p.first) -
-                                      model.boundingRadius(p.second) >= cap) {
+    if (std::isfinite(cap) && farApart(a, data.oMg[p.first], model.boundingRadius(p.first), b, data.oMg[p.second],
+                                       model.boundingRadius(p.second), cap)) {
       d = SignedDistance{cap, data.oMg[p.first].p, data.oMg[p.second].p, Vec3<double>::Zero()};
       continue;
     }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -207,6 +208,54 @@ std::pair<Vec3<double>, Vec3<double>> newtonPair(const Feature& fa, const SE3<do
 }
 
 }  // namespace
+
+BoundingCapsule boundingCapsule(const Shape& shape) {
+  const Vec3<double>& s = shape.size;
+  switch (shape.type) {
+    case ShapeType::Cylinder: return {Vec3<double>(0.0, 0.0, 0.5 * s.y()), s.x()};
+    case ShapeType::Sphere: return {Vec3<double>::Zero(), s.x()};
+    case ShapeType::Box: {
+      Eigen::Index longest = 0;
+      s.maxCoeff(&longest);
+      BoundingCapsule c;
+      c.half_axis[longest] = 0.5 * s[longest];
+      const Eigen::Index i = (longest + 1) % 3, j = (longest + 2) % 3;
+      c.radius = 0.5 * std::hypot(s[i], s[j]);
+      return c;
+    }
+  }
+  throw std::logic_error("boundingCapsule: unknown shape type");
+}
+
+double segmentDistance(const Vec3<double>& p0, const Vec3<double>& p1, const Vec3<double>& q0, const Vec3<double>& q1) {
+  // Closest points of two segments (Ericson, Real-Time Collision Detection, 5.1.9): minimise
+  // |p0 + s d1 - q0 - t d2| over s, t in [0, 1], clamping s, recomputing t, and clamping again.
+  const Vec3<double> d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  constexpr double kPoint = 1e-24;
+  double s = 0.0, t = 0.0;
+  if (a <= kPoint && e <= kPoint) return r.norm();
+  if (a <= kPoint) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kPoint) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;  // parallel: any s
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p0 + s * d1 - q0 - t * d2).norm();
+}
 
 PointDistance pointToShape(const Shape& shape, const Vec3<double>& p) {
   switch (shape.type) {

@@ -16,6 +16,19 @@ struct PointDistance {
 };
 PointDistance pointToShape(const Shape& shape, const Vec3<double>& p);
 
+/// The capsule (segment c ± half_axis, radius) that contains a shape, in the shape's frame: a
+/// cylinder's axis and radius; a box's longest axis and the half-diagonal of its cross-section; a
+/// sphere's centre and radius. The distance between two such capsules bounds that of the shapes
+/// from below, and is cheap (segmentDistance) next to GJK.
+struct BoundingCapsule {
+  Vec3<double> half_axis = Vec3<double>::Zero();
+  double radius = 0.0;
+};
+BoundingCapsule boundingCapsule(const Shape& shape);
+
+/// Distance between the segments [p0, p1] and [q0, q1] (either may be a point).
+double segmentDistance(const Vec3<double>& p0, const Vec3<double>& p1, const Vec3<double>& q0, const Vec3<double>& q1);
+
 /// GJK's nearest points on curved shapes are only good to ~1e-7 m even at a 1e-15 tolerance (the
 /// distance converges quadratically, the points linearly), and the normal (pB - pA) / d carries
 /// that error divided by d: the distance Jacobian is then noisy at ~1e-6 relative near the margin,

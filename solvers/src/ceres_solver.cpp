@@ -81,6 +81,14 @@ ceres::LinearSolverType linearSolverType(const std::string& name) {
                               "' (known: sparse_normal_cholesky, dense_qr, dense_normal_cholesky)");
 }
 
+ceres::LineSearchInterpolationType interpolationType(const std::string& name) {
+  if (name == "quadratic") return ceres::QUADRATIC;
+  if (name == "cubic") return ceres::CUBIC;
+  if (name == "bisection") return ceres::BISECTION;
+  throw std::invalid_argument("CeresSettings::line_search_interpolation: unknown '" + name +
+                              "' (known: quadratic, cubic, bisection)");
+}
+
 void checkSettings(const CeresSettings& s) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("CeresSettings: " + what); };
   if (s.max_inner_iterations < 1) fail("max_inner_iterations must be >= 1");
@@ -96,6 +104,7 @@ void checkSettings(const CeresSettings& s) {
   if (!(s.newton_violation >= 0.0)) fail("newton_violation must be >= 0");
   if (s.newton_max_iterations < 1) fail("newton_max_iterations must be >= 1");
   linearSolverType(s.linear_solver);
+  interpolationType(s.line_search_interpolation);
 }
 
 /// The Ceres problem of a transcription: parameter blocks on x's storage, bounds, one residual block
@@ -303,6 +312,9 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   co.linear_solver_type = linearSolverType(settings_.linear_solver);
   co.num_threads = std::max(1, options.threads);
   co.max_num_iterations = settings_.max_inner_iterations;
+  // With bounds, Ceres runs an Armijo line search on every trust-region step before judging it; with
+  // cubic interpolation its trial points are evaluated with Jacobians, wasted on rejected steps.
+  co.line_search_interpolation_type = interpolationType(settings_.line_search_interpolation);
   // Relative to the whole AL objective, a decrease below cost_tolerance is not yet stationarity
   // (it stopped inner solves with |grad| ~ 1e-4 on the double integrator): stop on the gradient.
   co.function_tolerance = 1e-16;

@@ -72,6 +72,9 @@ bool InstanceCostFunction::evaluate(double const* const* parameters, double* res
   bool want_jacobians = false;
   if (jacobians != nullptr)
     for (std::size_t p = 0; p < params_.size(); ++p) want_jacobians = want_jacobians || jacobians[p] != nullptr;
+  // Ceres asks for the value at a trial point and, if it accepts the step, the Jacobian there: for
+  // a term whose Jacobian costs little more than its value, compute (and cache) both at once.
+  const bool compute_jacobians = want_jacobians || term_.function->jacobianComesWithValue();
 
   std::vector<double> point;
   for (std::size_t p = 0; p < params_.size(); ++p)
@@ -86,21 +89,21 @@ bool InstanceCostFunction::evaluate(double const* const* parameters, double* res
     cached_jacobians = cached && !cached_jacobians_.empty();
     if (want_jacobians && cached_jacobians) J = cached_jacobians_;
   }
-  if (want_jacobians && !cached_jacobians) {
+  if (compute_jacobians && !cached_jacobians) {
     VecX<double> with_jacobians;
     nlp_.evaluate(inst_, x, with_jacobians, &J);
     ++counts_->jacobians;
     if (!cached) value = with_jacobians;
-  } else if (!want_jacobians && !cached) {
+  } else if (!compute_jacobians && !cached) {
     nlp_.evaluate(inst_, x, value, nullptr);
     ++counts_->values;
   }
-  if (!cached || (want_jacobians && !cached_jacobians)) {
+  if (!cached || (compute_jacobians && !cached_jacobians)) {
     std::lock_guard<std::mutex> lock(cache_mutex_);
     if (!cached) cached_jacobians_.clear();
     cached_point_ = std::move(point);
     cached_value_ = value;
-    if (want_jacobians) cached_jacobians_ = J;
+    if (compute_jacobians) cached_jacobians_ = J;
   }
 
   // rho = transformed value; row_scale(i) = d rho_i / d value_i.

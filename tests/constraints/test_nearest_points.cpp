@@ -1,13 +1,16 @@
 // The Newton polish of GJK's nearest points (constraints/src/shape_geometry.hpp) on box and
 // cylinder pairs: hand-computed distances and points (side to side, rim to rim, cap to box face),
 // the distance's gradient in B's pose against central differences with the polish and with FCL's
-// GJK alone (the error it removes), and how often a separated pair certifies.
+// GJK alone (the error it removes), and how often a separated pair certifies. Also the far-field
+// cull's geometry: segment distances and the bounding capsules' lower bound on shape distances.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/narrowphase/distance.h>
+#include <limits>
 #include <random>
 
 #include "../../constraints/src/shape_geometry.hpp"
@@ -161,6 +164,63 @@ TEST(NearestPoints, LeavesOverlappingAndSpherePairsToTheirOwnMethods) {
   EXPECT_FALSE(detail::polishNearestPoints(a, pose({0, 0, 0}), a, pose({0.19, 0, 0}), overlapping));
   const SignedDistance d = gjkOnly(a, pose({0, 0, 0}), a, pose({0.5, 0, 0}));
   EXPECT_FALSE(detail::polishNearestPoints(a, pose({0, 0, 0}), s, pose({0.5, 0, 0}), d));
+}
+
+// --- the far-field cull of CollisionModel: bounding capsules and segment distances ---------------
+
+TEST(BoundingCapsule, SegmentDistanceMatchesHandCasesAndDenseSampling) {
+  // Crossed at right angles 1 apart; parallel and overlapping; end to end; point to segment.
+  EXPECT_NEAR(detail::segmentDistance({-1, 0, 0}, {1, 0, 0}, {0, -1, 1}, {0, 1, 1}), 1.0, 1e-15);
+  EXPECT_NEAR(detail::segmentDistance({0, 0, 0}, {2, 0, 0}, {1, 0.5, 0}, {3, 0.5, 0}), 0.5, 1e-15);
+  EXPECT_NEAR(detail::segmentDistance({0, 0, 0}, {1, 0, 0}, {3, 0, 0}, {4, 0, 0}), 2.0, 1e-15);
+  EXPECT_NEAR(detail::segmentDistance({0, 0, 0}, {0, 0, 0}, {1, -1, 1}, {1, 1, 1}), std::sqrt(2.0), 1e-15);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  auto point = [&] { return Vec3d(U(rng), U(rng), U(rng)); };
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vec3d p0 = point(), p1 = point(), q0 = point(), q1 = trial % 10 == 0 ? q0 : point();
+    const double d = detail::segmentDistance(p0, p1, q0, q1);
+    double sampled = std::numeric_limits<double>::infinity();
+    const int n = 400;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j)
+        sampled = std::min(sampled, (p0 + (p1 - p0) * (double(i) / n) - q0 - (q1 - q0) * (double(j) / n)).norm());
+    // Sampling can only be above the minimum, and within half a sample step of each segment.
+    EXPECT_LE(d, sampled + 1e-12) << "trial " << trial;
+    EXPECT_GE(d, sampled - 0.5 * ((p1 - p0).norm() + (q1 - q0).norm()) / n - 1e-12) << "trial " << trial;
+  }
+}
+
+TEST(BoundingCapsule, BoundsTheDistanceOfEveryShapePairFromBelow) {
+  // capsule distance = segment distance - radii <= the shapes' distance (FCL with the polish), and
+  // equal for two parallel cylinders side by side (their capsules touch the cylinders there).
+  auto bound = [](const Shape& a, const SE3<double>& oMa, const Shape& b, const SE3<double>& oMb) {
+    const detail::BoundingCapsule ca = detail::boundingCapsule(a), cb = detail::boundingCapsule(b);
+    const Vec3d ha = oMa.R * ca.half_axis, hb = oMb.R * cb.half_axis;
+    return detail::segmentDistance(oMa.p - ha, oMa.p + ha, oMb.p - hb, oMb.p + hb) - ca.radius - cb.radius;
+  };
+  const Shape tube = Shape::cylinder(0.05, 0.55);
+  EXPECT_NEAR(bound(tube, pose({0, 0, 0}), tube, pose({0.3, 0, 0.1})), 0.2, 1e-15);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0), L(0.02, 0.6);
+  auto shape = [&](int kind) {
+    if (kind == 0) return Shape::box(L(rng), L(rng), L(rng));
+    if (kind == 1) return Shape::cylinder(0.5 * L(rng), L(rng));
+    return Shape::sphere(0.5 * L(rng));
+  };
+  int separated = 0;
+  double tightest = std::numeric_limits<double>::infinity();
+  for (int trial = 0; trial < 600; ++trial) {
+    const Shape a = shape(trial % 3), b = shape((trial / 3) % 3);
+    const SE3<double> oMa = pose(0.3 * Vec3d(U(rng), U(rng), U(rng)), 3.0 * Vec3d(U(rng), U(rng), U(rng)));
+    const SE3<double> oMb = pose(Vec3d(U(rng), U(rng), U(rng)), 3.0 * Vec3d(U(rng), U(rng), U(rng)));
+    const SignedDistance d = signedDistance(a, oMa, b, oMb, 1e-15, 1e-6);
+    const double lower = bound(a, oMa, b, oMb);
+    EXPECT_LE(lower, d.distance + 1e-9) << "trial " << trial << ": " << toString(a.type) << " / " << toString(b.type);
+    if (d.distance > 0.0) ++separated, tightest = std::min(tightest, d.distance - lower);
+  }
+  EXPECT_GT(separated, 300);
+  EXPECT_GE(tightest, -1e-9);
 }
 
 }  // namespace

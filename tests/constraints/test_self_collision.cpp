@@ -274,6 +274,61 @@ TEST(SelfCollisionDistance, ConcurrentEvaluationsAgreeWithSerialOnes) {
 
 // --- shared robot ------------------------------------------------------------------------------
 
+// The activation distance (CollisionOptions): every distance min(d, cap) and its Jacobian row that
+// of the exact model, or zero where capped, whether the pair was culled (bounding spheres or
+// capsules) or computed and clipped. `cm_exact` is the same robot without a cap.
+void expectCappedMatchesExact(const CollisionModel& capped, const CollisionModel& exact, const VecX<double>& q,
+                              int* culled_rows, int* clipped_rows) {
+  const double cap = capped.activationDistance();
+  CollisionData dc(capped), de(exact);
+  MatX<double> Jc(capped.numPairs(), capped.model().nv), Je(exact.numPairs(), exact.model().nv);
+  computeDistanceJacobians(capped, dc, q, Jc);
+  computeDistanceJacobians(exact, de, q, Je);
+  for (int k = 0; k < capped.numPairs(); ++k) {
+    const double d = de.distances[k].distance;
+    EXPECT_EQ(dc.distances[k].distance, std::min(d, cap)) << capped.describePair(k);
+    if (d >= cap) {
+      EXPECT_EQ(Jc.row(k).cwiseAbs().maxCoeff(), 0.0) << capped.describePair(k);
+      // A culled pair keeps the geometries' origins as its points; a computed one its nearest points.
+      if (dc.distances[k].point_a == (de.distances[k].point_a)) ++*clipped_rows; else ++*culled_rows;
+    } else {
+      EXPECT_EQ((Jc.row(k) - Je.row(k)).cwiseAbs().maxCoeff(), 0.0) << capped.describePair(k);
+    }
+  }
+}
+
+TEST(SelfCollisionDistance, ActivationDistanceCapsWithoutChangingTheNearField) {
+  const Model model = armModel(true);
+  const CollisionModel exact = CollisionModel::fromUrdfFile(MARMOT_COLLISION_ARM_URDF, model);
+  std::mt19937 rng(21);
+  int culled = 0, clipped = 0;
+  for (double cap : {0.05, 0.2, 0.5}) {
+    CollisionOptions o;
+    o.activation_distance = cap;
+    const CollisionModel capped = CollisionModel::fromUrdfFile(MARMOT_COLLISION_ARM_URDF, model, o);
+    for (int i = 0; i < 40; ++i) expectCappedMatchesExact(capped, exact, randomConfiguration(model, rng), &culled, &clipped);
+  }
+  std::cout << "arm: " << culled << " capped rows culled, " << clipped << " computed and clipped\n";
+  EXPECT_GT(culled, 0);
+}
+
+TEST(SelfCollisionDistance, AnymalActivationDistanceCapsWithoutChangingTheNearField) {
+  MARMOT_REQUIRE_SHARED_ROBOT(path, "anymal.urdf");
+  UrdfOptions uo;
+  uo.floating_base = true;
+  uo.on_warning = [](const std::string&) {};
+  const Model model = buildModelFromUrdfFile(path, uo);
+  const CollisionModel exact = CollisionModel::fromUrdfFile(path, model);
+  CollisionOptions o;
+  o.activation_distance = 0.1;
+  const CollisionModel capped = CollisionModel::fromUrdfFile(path, model, o);
+  std::mt19937 rng(23);
+  int culled = 0, clipped = 0;
+  for (int i = 0; i < 10; ++i) expectCappedMatchesExact(capped, exact, randomConfiguration(model, rng), &culled, &clipped);
+  std::cout << "anymal: " << culled << " capped rows culled, " << clipped << " computed and clipped\n";
+  EXPECT_GT(culled, 0);
+}
+
 TEST(SelfCollisionDistance, AnymalJacobianMatchesFiniteDifferences) {
   MARMOT_REQUIRE_SHARED_ROBOT(path, "anymal.urdf");
   UrdfOptions uo;

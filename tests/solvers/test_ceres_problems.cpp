@@ -3,7 +3,9 @@
 // (inequality + equality + bounds), an infeasible pair of equalities, and bad settings.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <functional>
+#include <map>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -64,6 +66,51 @@ TEST(CeresProblems, BoundConstrainedRosenbrockStopsAtTheBound) {
   EXPECT_NEAR(r.solution["x"][0][0], 0.5, 1e-8);
   EXPECT_NEAR(r.solution["x"][0][1], 0.25, 1e-6);
   EXPECT_NEAR(r.cost, 0.25, 1e-8);
+}
+
+/// The counts the Ceres backend reports: "<values> value and <jacobians> Jacobian evaluations".
+std::pair<long, long> evaluationCounts(const std::string& message) {
+  const auto at = message.find(" Jacobian evaluations");
+  if (at == std::string::npos) return {-1, -1};
+  std::istringstream in(message.substr(0, at));
+  std::string word, previous, before;
+  long values = -1, jacobians = -1;
+  while (in >> word) {
+    if (word == "and" && previous == "value") values = std::stol(before);
+    before = previous;
+    previous = word;
+  }
+  jacobians = std::stol(previous);
+  return {values, jacobians};
+}
+
+TEST(CeresProblems, BoundedStepsAreJudgedOnValuesAlone) {
+  // With bounds Ceres line-searches every trust-region step; with cubic interpolation it takes the
+  // Jacobian at each trial point, also at the steps it then rejects. The default (quadratic) takes
+  // values there and a Jacobian only where a step is accepted: same optimum, fewer Jacobians.
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 2);
+  p.setBounds(x, NodeSet::all(), Eigen::Vector2d(-5.0, -5.0), Eigen::Vector2d(5.0, 5.0));  // never active
+  p.setInitialGuess(x, NodeSet::all(), Eigen::Vector2d(-1.2, 1.0));
+  p.addResidual("rosenbrock", NodeSet::initial(), {x}, makeTerm(2, [](const auto& in, auto r) {
+                  r[0] = 10.0 * (in[0][1] - in[0][0] * in[0][0]);
+                  r[1] = 1.0 - in[0][0];
+                }));
+  std::map<std::string, std::pair<long, long>> counts;
+  for (const std::string interpolation : {"quadratic", "cubic"}) {
+    CeresSettings s;
+    s.line_search_interpolation = interpolation;
+    const Result r = makeCeresSolver(s)->solve(p, Options{});
+    ASSERT_EQ(r.status, Status::Converged) << interpolation << ": " << r.message;
+    EXPECT_NEAR(r.solution["x"][0][0], 1.0, 1e-6) << interpolation;
+    EXPECT_NEAR(r.cost, 0.0, 1e-10) << interpolation;
+    counts[interpolation] = evaluationCounts(r.message);
+    std::printf("%s: %ld value and %ld Jacobian evaluations\n", interpolation.c_str(), counts[interpolation].first, counts[interpolation].second);
+    ASSERT_GE(counts[interpolation].second, 1) << r.message;
+  }
+  EXPECT_GT(counts["quadratic"].first, 0) << "trial points evaluated without Jacobians";
+  EXPECT_LT(counts["quadratic"].second, counts["cubic"].second);
 }
 
 Problem hs071() {
@@ -158,6 +205,7 @@ TEST(CeresProblems, BadSettingsAreRejectedByName) {
       {"warm_start_penalty", [](CeresSettings& c) { c.warm_start_penalty = 0.0; }},
       {"newton_violation", [](CeresSettings& c) { c.newton_violation = -1.0; }},
       {"newton_max_iterations", [](CeresSettings& c) { c.newton_max_iterations = 0; }},
+      {"line_search_interpolation", [](CeresSettings& c) { c.line_search_interpolation = "spline"; }},
   };
   for (const auto& [name, spoil] : out_of_range) {
     CeresSettings bad;

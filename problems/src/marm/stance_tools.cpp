@@ -120,8 +120,10 @@ VecX<double> closestPosture(const std::shared_ptr<const Model>& model, const std
   // Which inverse-kinematics branch this local solve lands on depends on the solver's path, and the
   // posture searches (starts, least effort) were measured with these settings: pin them rather than
   // follow the backend's defaults (with penalty growth 3 the single stance's best start posture
-  // went from 0.688 to 1.30 of the efforts; the Newton acceleration came later).
+  // went from 0.688 to 1.30 of the efforts; the Newton acceleration came later; with the
+  // quadratic line search, 0.69 -> 1.20).
   solvers::CeresSettings settings;
+  settings.line_search_interpolation = "cubic";
   settings.penalty_growth = 10.0;
   settings.max_bound_passes = 0;
   settings.warm_start_penalty = settings.initial_penalty;

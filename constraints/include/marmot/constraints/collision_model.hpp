@@ -90,9 +90,9 @@ struct CollisionOptions {
   /// about this much. Not below ~1e-7: FCL 0.7's EPA aborts the process (an assert compiled into
   /// libfcl.so) on curved shapes at tight tolerances.
   double penetration_tolerance = 1e-6;
-  /// Distances are reported as min(d, activation_distance): a pair whose bounding spheres are
-  /// farther apart than this is not computed at all (its row is the constant cap, its Jacobian
-  /// zero). The cap keeps the function continuous and d >= margin unchanged for any margin below
+  /// Distances are reported as min(d, activation_distance): a pair whose bounding spheres or
+  /// bounding capsules are farther apart than this is not computed at all (its row is the constant
+  /// cap, its Jacobian zero). The cap keeps the function continuous and d >= margin unchanged for any margin below
   /// it; only the inactive far field is flattened. Infinite (the default): exact everywhere.
   double activation_distance = std::numeric_limits<double>::infinity();
   /// Receives each warning (also kept in CollisionModel::warnings()). Default: print to stderr.

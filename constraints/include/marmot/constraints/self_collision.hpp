@@ -43,6 +43,8 @@ class SelfCollisionDistance final : public ocp::TermFunction {
                  std::span<MatX<double>> jac) const override;
   /// The witness points jump between features: finite-difference curvature is noise.
   bool hasUsefulCurvature() const override { return false; }
+  /// The distances are the cost; their Jacobian rows add ~16 % (bench_collision).
+  bool jacobianComesWithValue() const override { return true; }
 
   const CollisionModel& collisionModel() const { return *model_; }
   StateLayout layout() const { return layout_; }

@@ -39,6 +39,7 @@ class SelfCollisionSoftMin final : public ocp::TermFunction {
                  std::span<MatX<double>> jac) const override;
   /// The pairwise witness points jump between features: finite-difference curvature is noise.
   bool hasUsefulCurvature() const override { return false; }
+  bool jacobianComesWithValue() const override { return true; }  // the distances are the cost
 
   double sharpness() const { return sharpness_; }
   const SelfCollisionDistance& pairs() const { return pairs_; }

@@ -46,6 +46,10 @@ class TermFunction {
   /// False when second derivatives carry no useful information (a distance between convex shapes,
   /// whose nearest points jump): solvers that build a Hessian leave this term's curvature out.
   virtual bool hasUsefulCurvature() const { return true; }
+  /// True when the value is most of the work of the Jacobian (a collision distance: FCL's nearest
+  /// points; the frame Jacobians after them are cheap): a solver that asks for the value at a trial
+  /// point, and for the Jacobian there if it accepts the point, may then compute both at once.
+  virtual bool jacobianComesWithValue() const { return false; }
   /// Relative accuracy of the Jacobians as functions of the arguments: machine epsilon for Jets
   /// and exact analytic Jacobians, an adaptive integrator's tolerance for shooting defects it
   /// integrates (its step sequence moves with the inputs). Solvers that difference the Jacobians

@@ -68,6 +68,11 @@ struct CeresSettings {
   /// "sparse_normal_cholesky" (default: cost linear in N on banded multiple-shooting Jacobians),
   /// "dense_qr" or "dense_normal_cholesky" (small problems only).
   std::string linear_solver = "sparse_normal_cholesky";
+  /// Interpolation of the projected line search Ceres runs on every trust-region step of a problem
+  /// with bounds: "quadratic" (default) or "bisection" evaluate only values at the trial points;
+  /// "cubic" (Ceres' default) evaluates the Jacobian there too, also at steps the trust region then
+  /// rejects. The path differs only when the full step fails Armijo's test.
+  std::string line_search_interpolation = "quadratic";
   /// Called after every inner solve (monitoring, benchmarks).
   std::function<void(const CeresInnerSolve&)> on_inner_solve;
 };
