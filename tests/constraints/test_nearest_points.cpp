@@ -84,6 +84,28 @@ TEST(NearestPoints, CrossedCylindersSideToSide) {
   EXPECT_LT((d.normal - Vec3d::UnitZ()).norm(), 1e-12);
 }
 
+TEST(NearestPoints, ParallelTubesCertifyOnTheirFlatSetOfNearestPairs) {
+  // Two parallel tubes side by side (axes along x, 0.2 apart in y, overlapping over x in [0, 0.3]):
+  // every pair facing each other across that overlap is nearest, and the Newton matrix of the
+  // polish is singular along it (its eigenvalue branch). The polish corrects GJK's points across
+  // the set, to the exact distance and normal, and keeps them on it.
+  // The pair is turned by a generic rotation W, so that rounding leaves a residual gradient along
+  // the flat set (axis-aligned, it is exactly zero there).
+  const Shape a = Shape::cylinder(0.05, 0.6), b = Shape::cylinder(0.05, 0.6);
+  const SE3<double> W = pose({0.1, -0.2, 0.3}, {0.3, -0.7, 1.1});
+  const SE3<double> oMa = W * pose({0, 0, 0}, {0, M_PI / 2, 0}), oMb = W * pose({0.3, 0.2, 0}, {0, M_PI / 2, 0.0});
+  const SignedDistance gjk = gjkOnly(a, oMa, b, oMb);
+  const auto polished = detail::polishNearestPoints(a, oMa, b, oMb, gjk);
+  ASSERT_TRUE(polished.has_value());
+  EXPECT_NEAR(polished->distance, 0.2 - 0.1, 1e-15);
+  EXPECT_LT((polished->normal - W.R * Vec3d::UnitY()).norm(), 1e-14);
+  const Vec3d la = W.actInv(polished->point_a), lb = W.actInv(polished->point_b), lg = W.actInv(gjk.point_a);
+  EXPECT_NEAR(la.x(), lb.x(), 1e-14);
+  EXPECT_NEAR(la.x(), lg.x(), 1e-6) << "GJK put it at x = " << lg.x();
+  EXPECT_GT(la.x(), 0.0);
+  EXPECT_LT(la.x(), 0.3);
+}
+
 TEST(NearestPoints, CoaxialDiscsRimToRimAndCapToCap) {
   // Two coaxial discs of different radii, one above the other, tilted apart about x: rim to rim.
   const Shape a = Shape::cylinder(0.3, 0.02), b = Shape::cylinder(0.3, 0.02);

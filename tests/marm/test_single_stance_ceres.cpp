@@ -14,9 +14,11 @@ namespace marmot::marm {
 namespace {
 
 // Issue 4: `marmot solve marm-single-stance-1g --solver ceres` converges at the scenario's N = 30.
-// Measured: 30 outer iterations, the last a Newton phase that ends on a KKT point, 270-360 s, cost
-// 0.04087601 against Ipopt's 0.04087605 from its own start (docs/benchmarks.md, "Ceres on the MARM
-// scenarios at their registry sizes").
+// Measured: 39 outer iterations, the last a Newton phase that ends on a KKT point, 237 s beside
+// another solve (30 outer, 270-360 s before the quadratic line search), cost 0.040876 against
+// Ipopt's 0.04087605 from its own start (docs/benchmarks.md, "Ceres on the MARM scenarios at their
+// registry sizes" and "What the Ceres inner solves evaluate"); the test, with its Ipopt reference,
+// 355 s in a full ctest -j2.
 TEST(SingleStance, CeresConvergesAtTheRegistrySizeToIpoptsOptimum) {
   const problems::ProblemSpec& spec = problems::findProblem("marm-single-stance-1g");
   const problems::BuiltProblem built = spec.build({spec.default_nodes, ""});

@@ -35,8 +35,9 @@ bool knownFailure(const SolveCase& c) {
       // gave the Newton phase their curvature) to the same cheaper local optimum as rk4: 58.22496,
       // error 1.04e-2 (was: time limit after 7 outer iterations, cost 49.59).
       {"cart-pole", "ceres", "cvodes"},
-      // Time limit (300 s, 55 outer iterations; 42 before the CVODES curvature): h(T) = 1.012418
-      // (error 4.1e-4, inside the 1e-3), violation 2.2e-9, the stop test not holding. With rk4 the
+      // Time limit (300 s, 51 outer iterations): h(T) = 1.0128352 (error 5.2e-6), violation 9.4e-9,
+      // the stop test not holding (with the cubic line search before 2026-12-18: 55 outer,
+      // h(T) = 1.012418; in 600 s its locked bound set changed at every outer iteration). With rk4 the
       // same backend converges (h(T) = 1.0128369, 69 outer iterations, 8.8 s) since the bound passes
       // and the penalty growth of 3 (it was "infeasible", h = 1.336, the penalties at their cap).
       {"goddard", "ceres", "cvodes"},

@@ -71,7 +71,9 @@ struct CeresSettings {
   /// Interpolation of the projected line search Ceres runs on every trust-region step of a problem
   /// with bounds: "quadratic" (default) or "bisection" evaluate only values at the trial points;
   /// "cubic" (Ceres' default) evaluates the Jacobian there too, also at steps the trust region then
-  /// rejects. The path differs only when the full step fails Armijo's test.
+  /// rejects. The step is the same unless the full step fails Armijo's test, but the values then
+  /// come from the double evaluation, which rounds differently from the Jets' values (measured: the
+  /// MARM 1 g path 30 -> 39 outer iterations to the same KKT point, each 1.3x cheaper).
   std::string line_search_interpolation = "quadratic";
   /// Called after every inner solve (monitoring, benchmarks).
   std::function<void(const CeresInnerSolve&)> on_inner_solve;
