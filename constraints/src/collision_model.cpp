@@ -185,6 +185,7 @@ CollisionModel::CollisionModel(Model model, std::vector<CollisionGeometry> geome
     throw std::invalid_argument("CollisionModel: activation_distance must be positive (infinite: exact everywhere), got " +
                                 std::to_string(activation_distance_));
   for (const CollisionGeometry& g : geometries_) {
+    bounding_capsule_.push_back(detail::boundingCapsule(g.shape));
     const Vec3<double>& s = g.shape.size;
     switch (g.shape.type) {
       case ShapeType::Box: bounding_radius_.push_back(0.5 * s.norm()); break;
@@ -352,10 +353,9 @@ CollisionData& CollisionData::operator=(CollisionData&&) noexcept = default;
 namespace {
 /// True if two geometries are provably at least `cap` apart: their bounding spheres, then their
 /// bounding capsules (elongated links: a sphere about a 0.55 m tube reaches 0.28 m sideways).
-bool farApart(const CollisionGeometry& a, const SE3<double>& oMa, double radius_a, const CollisionGeometry& b,
-              const SE3<double>& oMb, double radius_b, double cap) {
-  if ((oMa.p - oMb.p).norm() - radius_a - radius_b >= cap) return true;
-  const detail::BoundingCapsule ca = detail::boundingCapsule(a.shape), cb = detail::boundingCapsule(b.shape);
+bool farApart(const CollisionModel& model, int a, const SE3<double>& oMa, int b, const SE3<double>& oMb, double cap) {
+  if ((oMa.p - oMb.p).norm() - model.boundingRadius(a) - model.boundingRadius(b) >= cap) return true;
+  const BoundingCapsule &ca = model.boundingCapsule(a), &cb = model.boundingCapsule(b);
   const Vec3<double> ha = oMa.R * ca.half_axis, hb = oMb.R * cb.half_axis;
   return detail::segmentDistance(oMa.p - ha, oMa.p + ha, oMb.p - hb, oMb.p + hb) - ca.radius - cb.radius >= cap;
 }
@@ -382,8 +382,7 @@ void computeDistances(const CollisionModel& model, CollisionData& data, ConstVec
     const CollisionGeometry& a = geometries[p.first];
     const CollisionGeometry& b = geometries[p.second];
     SignedDistance& d = data.distances[k];
-    if (std::isfinite(cap) && farApart(a, data.oMg[p.first], model.boundingRadius(p.first), b, data.oMg[p.second],
-                                       model.boundingRadius(p.second), cap)) {
+    if (std::isfinite(cap) && farApart(model, p.first, data.oMg[p.first], p.second, data.oMg[p.second], cap)) {
       d = SignedDistance{cap, data.oMg[p.first].p, data.oMg[p.second].p, Vec3<double>::Zero()};
       continue;
     }

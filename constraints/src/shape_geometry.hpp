@@ -16,14 +16,7 @@ struct PointDistance {
 };
 PointDistance pointToShape(const Shape& shape, const Vec3<double>& p);
 
-/// The capsule (segment c ± half_axis, radius) that contains a shape, in the shape's frame: a
-/// cylinder's axis and radius; a box's longest axis and the half-diagonal of its cross-section; a
-/// sphere's centre and radius. The distance between two such capsules bounds that of the shapes
-/// from below, and is cheap (segmentDistance) next to GJK.
-struct BoundingCapsule {
-  Vec3<double> half_axis = Vec3<double>::Zero();
-  double radius = 0.0;
-};
+/// The BoundingCapsule (collision_model.hpp) of a shape.
 BoundingCapsule boundingCapsule(const Shape& shape);
 
 /// Distance between the segments [p0, p1] and [q0, q1] (either may be a point).

@@ -217,7 +217,7 @@ TEST(BoundingCapsule, BoundsTheDistanceOfEveryShapePairFromBelow) {
   // capsule distance = segment distance - radii <= the shapes' distance (FCL with the polish), and
   // equal for two parallel cylinders side by side (their capsules touch the cylinders there).
   auto bound = [](const Shape& a, const SE3<double>& oMa, const Shape& b, const SE3<double>& oMb) {
-    const detail::BoundingCapsule ca = detail::boundingCapsule(a), cb = detail::boundingCapsule(b);
+    const BoundingCapsule ca = detail::boundingCapsule(a), cb = detail::boundingCapsule(b);
     const Vec3d ha = oMa.R * ca.half_axis, hb = oMb.R * cb.half_axis;
     return detail::segmentDistance(oMa.p - ha, oMa.p + ha, oMb.p - hb, oMb.p + hb) - ca.radius - cb.radius;
   };

@@ -48,6 +48,15 @@ struct Shape {
   static Shape sphere(double radius);
 };
 
+/// The capsule (segment ± half_axis about the shape's origin, radius) that contains a shape, in the
+/// shape's frame: a cylinder's axis and radius; a box's longest axis and the half-diagonal of its
+/// cross-section; a sphere's centre and radius. The distance between two such capsules bounds that
+/// of the shapes from below, and is cheap next to GJK.
+struct BoundingCapsule {
+  Vec3<double> half_axis = Vec3<double>::Zero();
+  double radius = 0.0;
+};
+
 /// One collision geometry: a shape fixed to a link.
 struct CollisionGeometry {
   std::string name;                 ///< "<link>/<collision name>", or "<link>/<index>" if unnamed
@@ -92,8 +101,9 @@ struct CollisionOptions {
   double penetration_tolerance = 1e-6;
   /// Distances are reported as min(d, activation_distance): a pair whose bounding spheres or
   /// bounding capsules are farther apart than this is not computed at all (its row is the constant
-  /// cap, its Jacobian zero). The cap keeps the function continuous and d >= margin unchanged for any margin below
-  /// it; only the inactive far field is flattened. Infinite (the default): exact everywhere.
+  /// cap, its Jacobian zero). The cap keeps the function continuous and d >= margin unchanged for
+  /// any margin below it; only the inactive far field is flattened. Infinite (the default): exact
+  /// everywhere.
   double activation_distance = std::numeric_limits<double>::infinity();
   /// Receives each warning (also kept in CollisionModel::warnings()). Default: print to stderr.
   std::function<void(const std::string&)> on_warning;
@@ -150,6 +160,7 @@ class CollisionModel {
   bool exactNearestPoints() const { return exact_nearest_points_; }
   /// Radius of a sphere about the geometry's origin that contains it.
   double boundingRadius(int geometry) const { return bounding_radius_[geometry]; }
+  const BoundingCapsule& boundingCapsule(int geometry) const { return bounding_capsule_[geometry]; }
 
   /// FCL geometries, one per CollisionGeometry (defined in the source file: FCL stays private).
   struct FclShapes;
@@ -165,6 +176,7 @@ class CollisionModel {
   double activation_distance_ = std::numeric_limits<double>::infinity();
   bool exact_nearest_points_ = true;
   std::vector<double> bounding_radius_;
+  std::vector<BoundingCapsule> bounding_capsule_;
   std::shared_ptr<const FclShapes> fcl_shapes_;
 };
 
