@@ -248,23 +248,30 @@ void Problem::setInitialGuess(VariableRef v, const NodeSet& nodes, const VecX<do
 }
 
 void Problem::setInitialState(VariableRef x, const VecX<double>& value) {
-  const Variable& var = variable(x);
-  if (value.size() != var.nx() || !value.allFinite())
-    throw std::invalid_argument("Problem::setInitialState: value for '" + var.name + "' has size " +
-                                std::to_string(value.size()) + ", expected " + std::to_string(var.nx()));
-  addEquality(var.name + "_initial", NodeSet::initial(), {x.atNode(0)},
-              std::make_shared<detail::StatePin>(var.space, value));
-  setInitialGuess(x, NodeSet::initial(), value);
+  pinState(x, 0, value, "setInitialState", "_initial");
 }
 
 void Problem::setFinalState(VariableRef x, const VecX<double>& value) {
+  pinState(x, N_, value, "setFinalState", "_final");
+}
+
+void Problem::pinState(VariableRef x, int node, const VecX<double>& value, const char* caller, const char* suffix) {
   const Variable& var = variable(x);
+  if (var.kind != VariableKind::State)
+    throw std::invalid_argument(std::string("Problem::") + caller + ": '" + var.name + "' is not a state");
   if (value.size() != var.nx() || !value.allFinite())
-    throw std::invalid_argument("Problem::setFinalState: value for '" + var.name + "' has size " +
-                                std::to_string(value.size()) + ", expected " + std::to_string(var.nx()));
-  addEquality(var.name + "_final", NodeSet::final(), {x.atNode(N_)},
-              std::make_shared<detail::StatePin>(var.space, value));
-  setInitialGuess(x, NodeSet::final(), value);
+    throw std::invalid_argument(std::string("Problem::") + caller + ": value for '" + var.name + "' has size " +
+                                std::to_string(value.size()) + " (expected " + std::to_string(var.nx()) +
+                                ") or non-finite entries");
+  if (var.space->isEuclidean()) {
+    VariableData& d = data_[x.index];
+    if (d.pinned.empty()) d.pinned.resize(d.guess.size());
+    d.pinned[node] = value;
+  } else {
+    addEquality(var.name + suffix, NodeSet::list({node}), {x.atNode(node)},
+                std::make_shared<detail::StatePin>(var.space, value));
+  }
+  setInitialGuess(x, NodeSet::list({node}), value);
 }
 
 void Problem::setDynamics(VariableRef x, VariableRef u, std::shared_ptr<const OdeSystem> ode,

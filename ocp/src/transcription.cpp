@@ -7,6 +7,22 @@
 #include "marmot/dynamics/autodiff.hpp"
 
 namespace marmot::ocp {
+namespace {
+
+/// A state fixed by setInitialState / setFinalState: lower == upper == value, which must lie within
+/// the bounds the user set there (else the problem is infeasible by construction: say so now).
+void pin(const Variable& var, int node, const VecX<double>& value, Transcription::Block& b) {
+  for (int c = 0; c < b.nx; ++c) {
+    if (value[c] < b.lower[c] || value[c] > b.upper[c])
+      throw std::invalid_argument("the state '" + var.name + "' is fixed at node " + std::to_string(node) + " to " +
+                                  var.component_names[c] + " = " + std::to_string(value[c]) +
+                                  ", outside its bounds [" + std::to_string(b.lower[c]) + ", " +
+                                  std::to_string(b.upper[c]) + "] there");
+  }
+  b.lower = b.upper = value;
+}
+
+}  // namespace
 
 Transcription::Transcription(const Problem& problem) : problem_(problem) {
   const auto& vars = problem.variables();
@@ -27,6 +43,7 @@ Transcription::Transcription(const Problem& problem) : problem_(problem) {
       b.tangent_offset = tangent_size_;
       b.lower = d.lower[i];
       b.upper = d.upper[i];
+      if (i < d.pinned.size() && d.pinned[i].size() > 0) pin(vars[v], nodes[i], d.pinned[i], b);
       b.linear = linearCoordinates(*b.space);
       tangent_size_ += b.ndx;
       block_index_[v][nodes[i]] = static_cast<int>(blocks_.size());
@@ -98,6 +115,10 @@ Transcription::Point Transcription::pointFrom(const Solution& s) const {
     const auto& nodes = problem_.variableNodes(b.variable);
     const std::size_t pos = std::find(nodes.begin(), nodes.end(), b.node) - nodes.begin();
     if (pos < vals.size() && vals[pos].size() == b.nx && vals[pos].allFinite()) x[i] = vals[pos];
+    // Into the bounds, as initialPoint: a state fixed since that solution (a new initial state,
+    // receding-horizon style) starts at its new value.
+    for (int c = 0; c < b.nx; ++c)
+      if (b.linear[c] >= 0) x[i][c] = std::clamp(x[i][c], b.lower[c], b.upper[c]);
   }
   return x;
 }

@@ -58,9 +58,6 @@ BuiltProblem buildCartPole(const ProblemSettings& settings) {
   const auto w = p->addInput("w", 1, {"force_rate"});
   p->setTimeStep(kDuration / N);
   p->setDynamics(x, w, ode, makeIntegrator(settings.integrator, *space));
-  // Start at rest at the origin, the force free; end at rest upright at x = 1 with F(T) = 0.
-  p->addEquality("start", ocp::NodeSet::initial(), {x},
-                 ocp::makeTerm(4, [](const auto& in, auto r) { r = in[0].template head<4>(); }));
   VecX<double> goal(5);
   goal << kDistance, M_PI, 0, 0, 0;
   p->setFinalState(x, goal);
@@ -69,6 +66,12 @@ BuiltProblem buildCartPole(const ProblemSettings& settings) {
   lower << -kMaxPosition, -inf, -inf, -inf, -kMaxForce;
   upper << kMaxPosition, inf, inf, inf, kMaxForce;
   p->setBounds(x, ocp::NodeSet::all(), lower, upper);
+  // Start at rest at the origin (fixed coordinates, not constraint rows), the force free there;
+  // end at rest upright at x = 1 with F(T) = 0 (setFinalState above).
+  VecX<double> start_lower = lower, start_upper = upper;
+  start_lower.head<4>().setZero();
+  start_upper.head<4>().setZero();
+  p->setBounds(x, ocp::NodeSet::initial(), start_lower, start_upper);
   p->addResidual("effort", ocp::NodeSet::inputs(), {x, x.next()}, ocp::makeTerm(2, [](const auto& in, auto r) {
                    using S = ScalarOf<decltype(in[0])>;
                    const S a = in[0][4], b = in[1][4];

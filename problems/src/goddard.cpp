@@ -56,12 +56,10 @@ BuiltProblem buildGoddard(const ProblemSettings& settings) {
   p->setFreeFinalTime(1.0, 1e-3, 10.0);
   p->setDynamics(x, u, ode, makeIntegrator(settings.integrator, *space));
   p->setInitialState(x, Eigen::Vector3d(h0, v0, m0));
-  p->addEquality("burnout", ocp::NodeSet::final(), {x}, ocp::makeTerm(1, [](const auto& in, auto r) {
-                   using S = ScalarOf<decltype(in[0])>;
-                   r[0] = in[0][2] - S(mf);
-                 }));
   const double inf = std::numeric_limits<double>::infinity();
   p->setBounds(x, ocp::NodeSet::all(), Eigen::Vector3d(h0, 0.0, mf), Eigen::Vector3d(kMaxHeight, inf, m0));
+  // Burnout: m(T) = m_f, a fixed coordinate (lower == upper) rather than a constraint row.
+  p->setBounds(x, ocp::NodeSet::final(), Eigen::Vector3d(h0, 0.0, mf), Eigen::Vector3d(kMaxHeight, inf, mf));
   p->setBounds(u, ocp::NodeSet::inputs(), VecX<double>::Constant(1, 0.0), VecX<double>::Constant(1, Tmax));
   p->addCost("negative_final_height", ocp::NodeSet::final(), {x},
              ocp::makeTerm(1, [](const auto& in, auto r) { r[0] = -in[0][0]; }), -kMaxHeight);

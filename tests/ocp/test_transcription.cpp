@@ -41,20 +41,27 @@ void expectJacobiansMatchFiniteDifferences(const Transcription& nlp, const Trans
   }
 }
 
-TEST(Transcription, LaysOutBlocksAndInstancesOfADoubleIntegrator) {
-  Problem p(10);
+/// x = (pos, vel), u: a double integrator on N intervals of dt, from `start` to (1, 0).
+Problem restToRest(int N, double dt, const Eigen::Vector2d& start) {
+  Problem p(N);
   auto x = p.addState("x", 2, {"pos", "vel"});
   auto u = p.addInput("u", 1);
-  p.setTimeStep(0.1);
+  p.setTimeStep(dt);
   p.setDynamics(x, u, doubleIntegrator(), std::make_shared<RungeKutta4>());
-  p.setInitialState(x, Eigen::Vector2d(0, 0));
+  p.setInitialState(x, start);
   p.setFinalState(x, Eigen::Vector2d(1, 0));
+  return p;
+}
+
+TEST(Transcription, LaysOutBlocksAndInstancesOfADoubleIntegrator) {
+  Problem p = restToRest(10, 0.1, Eigen::Vector2d(0, 0));
+  const auto u = p.variableByName("u");
   p.addResidual("effort", NodeSet::inputs(), {u},
                 makeTerm(1, [](const auto& in, auto r) { r[0] = in[0][0] * std::sqrt(in.dt); }));
   const Transcription nlp(p);
   EXPECT_EQ(nlp.blocks().size(), 11u + 10u);
   EXPECT_EQ(nlp.tangentSize(), 11 * 2 + 10);
-  EXPECT_EQ(nlp.rows(TermKind::Constraint), 10 * 2 + 2 + 2);
+  EXPECT_EQ(nlp.rows(TermKind::Constraint), 10 * 2);  // the end states are fixed coordinates, not rows
   EXPECT_EQ(nlp.rows(TermKind::Residual), 10);
 
   Transcription::Point x0 = nlp.initialPoint();
@@ -72,6 +79,50 @@ TEST(Transcription, LaysOutBlocksAndInstancesOfADoubleIntegrator) {
   EXPECT_NEAR(dyn.values[0][1], -0.1, 1e-15);
   EXPECT_NEAR(s.times.back(), 1.0, 1e-14);
   expectJacobiansMatchFiniteDifferences(nlp, x0, 1e-7);
+}
+
+// setInitialState / setFinalState on a Euclidean state fix coordinates (lower == upper), whatever
+// order the bounds come in; a pin outside the bounds is refused by name; calling again replaces the
+// value; a warm start from an earlier solution starts on the new value.
+TEST(Transcription, EuclideanEndStatesAreFixedCoordinates) {
+  Problem p = restToRest(4, 0.25, Eigen::Vector2d(0.5, 0));
+  const auto x = p.variableByName("x"), u = p.variableByName("u");
+  // Bounds set afterwards on every node do not undo the pins.
+  p.setBounds(x, NodeSet::all(), Eigen::Vector2d(-2, -3), Eigen::Vector2d(2, 3));
+  p.setInitialState(x, Eigen::Vector2d(0.25, -0.5));  // replaces the first value
+  const Transcription nlp(p);
+  EXPECT_EQ(nlp.rows(TermKind::Constraint), 4 * 2);
+  const auto& first = nlp.blocks()[nlp.blockOf(x.index, 0)];
+  const auto& last = nlp.blocks()[nlp.blockOf(x.index, 4)];
+  const auto& middle = nlp.blocks()[nlp.blockOf(x.index, 2)];
+  EXPECT_EQ(first.lower, Eigen::Vector2d(0.25, -0.5));
+  EXPECT_EQ(first.upper, Eigen::Vector2d(0.25, -0.5));
+  EXPECT_EQ(last.lower, Eigen::Vector2d(1, 0));
+  EXPECT_EQ(last.upper, Eigen::Vector2d(1, 0));
+  EXPECT_EQ(middle.lower, Eigen::Vector2d(-2, -3));
+  EXPECT_EQ(middle.upper, Eigen::Vector2d(2, 3));
+  const Transcription::Point x0 = nlp.initialPoint();
+  EXPECT_EQ(x0[nlp.blockOf(x.index, 0)], Eigen::Vector2d(0.25, -0.5));
+
+  // Receding-horizon style: the old solution warm-starts a problem with a new initial state.
+  const Solution old = nlp.solution(x0);
+  p.setInitialState(x, Eigen::Vector2d(-0.75, 1));
+  const Transcription next(p);
+  EXPECT_EQ(next.pointFrom(old)[next.blockOf(x.index, 0)], Eigen::Vector2d(-0.75, 1));
+  EXPECT_EQ(next.pointFrom(old)[next.blockOf(x.index, 2)], x0[nlp.blockOf(x.index, 2)]);
+
+  p.setBounds(x, NodeSet::initial(), Eigen::Vector2d(-0.5, -3), Eigen::Vector2d(2, 3));
+  try {
+    const Transcription bad(p);
+    ADD_FAILURE() << "a fixed state outside its bounds was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'x'"), std::string::npos) << what;
+    EXPECT_NE(what.find("node 0"), std::string::npos) << what;
+    EXPECT_NE(what.find("pos = -0.75"), std::string::npos) << what;
+  }
+  EXPECT_THROW(p.setFinalState(u, Eigen::VectorXd::Zero(1)), std::invalid_argument);  // not a state
+  EXPECT_THROW(p.setFinalState(x, Eigen::Vector2d(1, NAN)), std::invalid_argument);
 }
 
 TEST(Transcription, FreeFinalTimeScalesStepsAndDifferentiatesThroughT) {
@@ -105,7 +156,11 @@ TEST(Transcription, ManifoldStatesDifferentiateInTheTangent) {
                 makeTerm(3, [](const auto& in, auto r) { r = in[0].template head<3>() - Eigen::Vector3d(1, 2, 3).cast<typename std::decay_t<decltype(in[0])>::Scalar>(); }));
   EXPECT_THROW(p.setBounds(x, NodeSet::all(), VecX<double>::Constant(13, -1), VecX<double>::Constant(13, 1)),
                std::invalid_argument);  // quaternion and free-flyer positions are not linear coordinates
+  // On a manifold the initial state is a constraint in the tangent (6 + 6 rows), not fixed bounds.
+  p.setInitialState(x, space->neutral());
   const Transcription nlp(p);
+  EXPECT_EQ(nlp.rows(TermKind::Constraint), 4 * 12 + 12);
+  EXPECT_EQ(nlp.termOf(nlp.instances().back()).name, "x_initial");
   Transcription::Point x0 = nlp.initialPoint();
   for (auto& b : nlp.blocks()) {
     VecX<double> dz = VecX<double>::Random(b.ndx) * 0.5;

@@ -54,9 +54,9 @@ TEST(FlatNlp, DoubleIntegratorDerivativesMatchFiniteDifferences) {
   const ocp::Transcription nlp(p);
   FlatNlp flat(nlp, scrambled(nlp, 0.5));
   EXPECT_EQ(flat.numVariables(), 7 * 2 + 6 + 1);
-  EXPECT_EQ(flat.numConstraints(), 6 * 2 + 2 + 2);
-  // Structure: a defect row sees x_k, u_k, x_{k+1} and T (2 + 1 + 2 + 1 columns); pins see 2.
-  EXPECT_EQ(flat.numJacobianEntries(), 6 * 2 * 6 + 2 * 2 * 2);
+  EXPECT_EQ(flat.numConstraints(), 6 * 2);  // the end states are fixed coordinates, not rows
+  // Structure: a defect row sees x_k, u_k, x_{k+1} and T (2 + 1 + 2 + 1 columns).
+  EXPECT_EQ(flat.numJacobianEntries(), 6 * 2 * 6);
   std::srand(3);
   const VecX<double> z = VecX<double>::Random(flat.numVariables()) * 0.3;
   expectDerivativesMatchFiniteDifferences(flat, z, 1e-7);
@@ -115,7 +115,10 @@ TEST(FlatNlp, BoundsOnLinearCoordinatesMoveWithTheReference) {
   EXPECT_DOUBLE_EQ(flat.variableUpper()[ju], 0.75);
   EXPECT_DOUBLE_EQ(flat.variableLower()[jT], 0.5 - x[T][0]);
   EXPECT_DOUBLE_EQ(flat.variableUpper()[jT], 5.0 - x[T][0]);
-  EXPECT_EQ(flat.variableUpper()[0], kInf);  // states are unbounded here
+  const int x1 = nlp.blocks()[nlp.blockOf(p.variableByName("x").index, 1)].tangent_offset;
+  EXPECT_EQ(flat.variableUpper()[x1], kInf);  // states are unbounded between the fixed end states
+  EXPECT_EQ(flat.variableLower()[0], 0.0);    // x_0 = (0, 0): lower == upper
+  EXPECT_EQ(flat.variableUpper()[0], 0.0);
   // Re-centring: x̄ <- x(z), and the bounds follow.
   VecX<double> z = VecX<double>::Zero(flat.numVariables());
   z[ju] = 0.5;
@@ -124,7 +127,7 @@ TEST(FlatNlp, BoundsOnLinearCoordinatesMoveWithTheReference) {
   EXPECT_DOUBLE_EQ(flat.variableUpper()[ju], 0.25);
   const VecX<double> zero = VecX<double>::Zero(flat.numVariables());
   EXPECT_DOUBLE_EQ(flat.violation(zero.data()), nlp.maxViolation(flat.reference()));
-  // Rows: equalities for defects and pins (lower == upper == 0).
+  // Rows: equalities for the defects (lower == upper == 0).
   for (int r = 0; r < flat.numConstraints(); ++r) EXPECT_TRUE(flat.isEquality(r));
 }
 

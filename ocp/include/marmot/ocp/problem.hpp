@@ -46,6 +46,9 @@ struct Term {
 /// Per-variable bounds and guesses, per node (ambient coordinates).
 struct VariableData {
   std::vector<VecX<double>> lower, upper, guess;     ///< one per node the variable lives on
+  /// Values fixed by setInitialState / setFinalState on a Euclidean state (empty elsewhere): the
+  /// transcription sets lower == upper there, whatever order the bounds were set in.
+  std::vector<VecX<double>> pinned;
   std::vector<VecX<double>> parameter_values;        ///< Parameter variables only
 };
 
@@ -90,7 +93,12 @@ class Problem {
   /// others with a constraint. Throws naming the variable and coordinate if lower > upper or NaN.
   void setBounds(VariableRef v, const NodeSet& nodes, const VecX<double>& lower, const VecX<double>& upper);
   void setInitialGuess(VariableRef v, const NodeSet& nodes, const VecX<double>& value);
-  /// Fixes the state at node 0 / node N (an equality constraint in the tangent: x ⊖ value = 0).
+  /// Fixes the state at node 0 / node N. On a Euclidean state the coordinates are fixed (lower ==
+  /// upper bounds in the transcription, overriding setBounds there; a value outside those bounds
+  /// is refused when the problem is transcribed): no solver sees a constraint row for them, as in
+  /// Crocoddyl (x0 is data) or acados (lbx_0 = ubx_0), and calling it again replaces the value. On
+  /// a manifold (a free-flyer) it is an equality constraint in the tangent, x ⊖ value = 0 (the
+  /// term "<name>_initial" / "<name>_final").
   void setInitialState(VariableRef x, const VecX<double>& value);
   void setFinalState(VariableRef x, const VecX<double>& value);
 
@@ -136,6 +144,7 @@ class Problem {
   VariableRef addVariable(const std::string& name, VariableKind kind, std::shared_ptr<const StateSpace> space,
                           std::vector<std::string> component_names);
   int addTerm(Term term);
+  void pinState(VariableRef x, int node, const VecX<double>& value, const char* caller, const char* suffix);
   void checkRef(VariableRef v, const char* what) const;
 
   int N_;
