@@ -5,7 +5,10 @@
 #include "commands/solve_command.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -29,6 +32,22 @@ std::string number(double v) {
   return s.str();
 }
 
+/// A file `--out` will write: its directory must exist and the name must not be taken by anything
+/// but a regular file. Checked before the solve, which can take minutes, so that a bad name fails
+/// at once (exit 1, as a failed write) and cannot leave half of the output written.
+void checkOutputTarget(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error("cannot write '" + path + "': its directory '" + dir.string() + "' is missing (" +
+                             std::strerror(ENOENT) + ")");
+  const fs::file_status st = fs::status(target, ec);
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+    throw std::runtime_error("cannot write '" + path + "': it exists and is not a regular file (a directory, FIFO or device)");
+}
+
 void runSolve(const SolveRequest& req) {
   // --- everything the command line names, checked before any work ---
   const problems::ProblemSpec* spec = nullptr;
@@ -40,6 +59,12 @@ void runSolve(const SolveRequest& req) {
     built = spec->build({req.nodes, req.integrator});
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
+  }
+
+  if (!req.out.empty()) {
+    checkOutputTarget(req.out);
+    checkOutputTarget(req.out + ".json");
+    if (!built.urdf.empty()) checkOutputTarget(req.out + ".urdf");
   }
 
   solvers::Options options;

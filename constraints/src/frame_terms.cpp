@@ -48,7 +48,14 @@ void FramePlacementTerm<Derived>::evaluate(const ocp::TermArgs<Jet>& in, Eigen::
 
 FrameTarget::FrameTarget(std::shared_ptr<const Model> model, StateLayout layout, const std::string& frame,
                          const SE3<double>& target, TargetMode mode)
-    : FramePlacementTerm(std::move(model), layout, frame, "FrameTarget"), target_(target), mode_(mode) {}
+    : FramePlacementTerm(std::move(model), layout, frame, "FrameTarget"), target_(target), mode_(mode) {
+  // A sheared or scaled "rotation" would be met by a different orientation than the one meant.
+  const double orthogonality = (target.R.transpose() * target.R - Mat3<double>::Identity()).cwiseAbs().maxCoeff();
+  if (!target.R.allFinite() || !target.p.allFinite() || orthogonality > 1e-9 || target.R.determinant() < 0.0)
+    throw std::invalid_argument("FrameTarget '" + frame + "': the target is not a rigid placement (|RᵀR - I| = " +
+                                std::to_string(orthogonality) + ", det R = " + std::to_string(target.R.determinant()) +
+                                ", or a non-finite entry)");
+}
 
 template <class S>
 void FrameTarget::fromPlacement(const SE3<S>& oMf, Eigen::Ref<VecX<S>> out) const {

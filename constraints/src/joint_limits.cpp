@@ -9,6 +9,10 @@ namespace marmot::constraints {
 void setJointLimitBounds(ocp::Problem& problem, ocp::VariableRef state, const Model& model, const ocp::NodeSet& nodes,
                          double margin) {
   const ocp::Variable& var = problem.variable(state);
+  if (var.kind == ocp::VariableKind::Input || var.kind == ocp::VariableKind::Parameter)
+    throw std::invalid_argument("setJointLimitBounds: '" + var.name + "' is an " +
+                                (var.kind == ocp::VariableKind::Input ? "input" : "parameter") +
+                                ": joint limits bound a configuration (a state, or a single)");
   const bool with_velocity = var.nx() == model.nq + model.nv;
   if (var.nx() != model.nq && !with_velocity)
     throw std::invalid_argument("setJointLimitBounds: variable '" + var.name + "' has size " + std::to_string(var.nx()) +

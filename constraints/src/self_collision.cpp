@@ -155,6 +155,9 @@ int addSelfCollisionConstraint(ocp::Problem& problem, const std::string& name, c
   if (!std::isfinite(margin))
     throw std::invalid_argument("addSelfCollisionConstraint '" + name + "': margin must be finite");
   const ocp::Variable& var = problem.variable(state);
+  if (var.kind == ocp::VariableKind::Input)
+    throw std::invalid_argument("addSelfCollisionConstraint '" + name + "': '" + var.name +
+                                "' is an input: the distances are functions of a configuration (a state, or a single)");
   StateLayout layout;
   try {
     layout = stateLayoutForSize(collision->model(), var.nx());

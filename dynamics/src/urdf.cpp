@@ -27,15 +27,22 @@ SE3<double> toSE3(const urdf::Pose& pose) {
 class CapturingOutputHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages_ << (messages_.tellp() > 0 ? "; " : "") << text;
+    std::ostringstream& to = level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR ? errors_ : warnings_;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) to << (to.tellp() > 0 ? "; " : "") << text;
   }
-  std::string messages() const { return messages_.str(); }
+  std::string errors() const { return errors_.str(); }
+  std::string warnings() const { return warnings_.str(); }
 
  private:
-  std::ostringstream messages_;
+  std::ostringstream errors_, warnings_;
 };
 
-urdf::ModelInterfaceSharedPtr parseWithMessages(const std::string& xml, std::string& messages) {
+/// urdfdom's messages of one parse: its errors, and its warnings.
+struct ParseMessages {
+  std::string errors, warnings;
+};
+
+urdf::ModelInterfaceSharedPtr parseWithMessages(const std::string& xml, ParseMessages& messages) {
   // console_bridge keeps one process-wide handler: serialise parses that swap it.
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
@@ -46,11 +53,12 @@ urdf::ModelInterfaceSharedPtr parseWithMessages(const std::string& xml, std::str
     model = urdf::parseURDF(xml);
   } catch (const std::exception& e) {
     console_bridge::restorePreviousOutputHandler();
-    messages = e.what();
+    messages.errors = e.what();
     return nullptr;
   }
   console_bridge::restorePreviousOutputHandler();
-  messages = handler.messages();
+  messages.errors = handler.errors();
+  messages.warnings = handler.warnings();
   return model;
 }
 
@@ -58,7 +66,8 @@ class TreeBuilder {
  public:
   TreeBuilder(const UrdfOptions& options, std::string source) : options_(options), source_(std::move(source)) {}
 
-  Model build(const urdf::ModelInterface& urdf) {
+  Model build(const urdf::ModelInterface& urdf, const std::string& parser_warnings) {
+    if (!parser_warnings.empty()) warn("urdfdom: " + parser_warnings);
     model_.name = urdf.getName();
     Joint universe;
     universe.name = "universe";
@@ -226,11 +235,16 @@ class TreeBuilder {
 }  // namespace
 
 Model buildModelFromUrdfString(const std::string& xml, const UrdfOptions& options, const std::string& source_name) {
-  std::string messages;
+  ParseMessages messages;
   const urdf::ModelInterfaceSharedPtr urdf = parseWithMessages(xml, messages);
   if (!urdf)
-    throw UrdfError("URDF " + source_name + ": could not be parsed" + (messages.empty() ? "" : ": " + messages));
-  return TreeBuilder(options, source_name).build(*urdf);
+    throw UrdfError("URDF " + source_name + ": could not be parsed" +
+                    (messages.errors.empty() ? "" : ": " + messages.errors));
+  // urdfdom returns a model after some errors, having dropped what it could not read (an inertia
+  // "nan" becomes no inertia, a mass "abc" zero): a model silently lighter than the file.
+  if (!messages.errors.empty())
+    throw UrdfError("URDF " + source_name + ": urdfdom reported errors: " + messages.errors);
+  return TreeBuilder(options, source_name).build(*urdf, messages.warnings);
 }
 
 Model buildModelFromUrdfFile(const std::string& path, const UrdfOptions& options) {

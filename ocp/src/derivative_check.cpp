@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <stdexcept>
 
 namespace marmot::ocp {
 
@@ -21,6 +22,12 @@ std::string DerivativeCheckReport::summary() const {
 DerivativeCheckReport checkDerivatives(const Transcription& nlp, const Transcription::Point& x,
                                        const DerivativeCheckOptions& options) {
   DerivativeCheckReport report;
+  // A misspelt name would check nothing and pass.
+  for (const std::string& name : options.terms) {
+    const auto& terms = nlp.problem().terms();
+    if (std::none_of(terms.begin(), terms.end(), [&](const Term& t) { return t.name == name; }))
+      throw std::invalid_argument("checkDerivatives: the problem has no term named '" + name + "'");
+  }
   VecX<double> r0, rp, rm;
   std::vector<MatX<double>> J;
   for (const auto& inst : nlp.instances()) {

@@ -170,6 +170,10 @@ void Problem::setTimeSteps(const VecX<double>& dt) {
 
 VariableRef Problem::setFreeFinalTime(double guess, double lower, double upper) {
   if (hasFreeFinalTime()) throw std::logic_error("Problem::setFreeFinalTime: called twice");
+  for (const Term& t : terms_)
+    if (t.is_dynamics)
+      throw std::logic_error("Problem::setFreeFinalTime: call it before setDynamics (the shooting defects of '" +
+                             t.name + "' are built on the time they see)");
   if (!(lower > 0.0) || !(lower <= upper) || !std::isfinite(upper))
     throw std::invalid_argument("Problem::setFreeFinalTime: bounds [" + std::to_string(lower) + ", " +
                                 std::to_string(upper) + "] must satisfy 0 < lower <= upper < inf");
@@ -268,8 +272,11 @@ void Problem::pinState(VariableRef x, int node, const VecX<double>& value, const
     if (d.pinned.empty()) d.pinned.resize(d.guess.size());
     d.pinned[node] = value;
   } else {
-    addEquality(var.name + suffix, NodeSet::list({node}), {x.atNode(node)},
-                std::make_shared<detail::StatePin>(var.space, value));
+    auto pin = std::make_shared<detail::StatePin>(var.space, value);
+    const std::string name = var.name + suffix;
+    const auto same = std::find_if(terms_.begin(), terms_.end(), [&](const Term& t) { return t.name == name; });
+    if (same != terms_.end()) same->function = std::move(pin);  // called again: the new value
+    else addEquality(name, NodeSet::list({node}), {x.atNode(node)}, std::move(pin));
   }
   setInitialGuess(x, NodeSet::list({node}), value);
 }
@@ -331,6 +338,15 @@ void Problem::setDiscreteDynamics(VariableRef x, std::vector<VariableRef> argume
 int Problem::addTerm(Term t) {
   if (!t.function) throw std::invalid_argument("Problem: term '" + t.name + "' has no function");
   for (const VariableRef& a : t.arguments) checkRef(a, "addTerm");
+  for (const Term& other : terms_) {
+    if (other.name != t.name) continue;
+    // A second state's shooting defects get the state's name; any other clash is the user's.
+    if (t.is_dynamics && other.is_dynamics && !t.arguments.empty())
+      t.name = "dynamics_" + variables_[t.arguments[0].index].name;
+    else
+      throw std::invalid_argument("Problem: a term named '" + t.name +
+                                  "' exists already (Solution::term finds terms by name: give each its own)");
+  }
   for (int k : t.nodes)
     for (const VariableRef& a : t.arguments)
       if (resolveNode(a, k) < 0)

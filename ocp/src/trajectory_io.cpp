@@ -68,6 +68,7 @@ void checkName(const std::string& what, const std::string& name) {
 class AtomicFile {
  public:
   AtomicFile(const std::string& path, const std::string& content) : path_(path) {
+    refuseSpecialFile();
     static std::atomic<unsigned> counter{0};
     const std::filesystem::path p(path);
     std::string name = ".";  // built by appending: GCC 12 warns (-Wrestrict, falsely) on "." + string
@@ -107,6 +108,18 @@ class AtomicFile {
   }
 
  private:
+  /// A rename would replace a FIFO, a device or a socket of that name by a regular file (as root,
+  /// /dev/null); a directory would fail only at the rename, after the other file of the pair.
+  void refuseSpecialFile() const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status st = fs::status(path_, ec);
+    if (ec || !fs::exists(st) || fs::is_regular_file(st)) return;
+    const char* kind = fs::is_directory(st) ? "a directory" : fs::is_fifo(st) ? "a FIFO" : fs::is_socket(st) ? "a socket"
+                                                          : "a device or other special file";
+    throw std::runtime_error("cannot write trajectory file '" + path_ + "': it exists and is " + kind +
+                             ", not a regular file");
+  }
   [[noreturn]] void fail(const std::string& what, int err, bool tmp_exists) {
     if (tmp_exists && created_) {
       ::unlink(tmp_.c_str());
@@ -417,6 +430,14 @@ TrajectoryFile readTrajectory(const std::string& path) {
       throw TrajectoryFormatError(path, 1, static_cast<int>(c + 1),
                                   "header column is '" + header[c] + "', the sidecar says '" + columns[c].name + "'");
 
+  // The row count before anything is sized by the sidecar's node count (a corrupt "nodes" of 1e8
+  // allocated gigabytes before this check).
+  const int rows = static_cast<int>(lines.size()) - 1;
+  if (rows != N + 1)
+    throw TrajectoryFormatError(path, static_cast<int>(lines.size()), 0,
+                                "the file has " + std::to_string(rows) + " data rows, the sidecar says " +
+                                    std::to_string(N) + " intervals (" + std::to_string(N + 1) + " rows)");
+
   // --- the Solution skeleton: variables in column order ---
   TrajectoryFile out;
   out.metadata = side.metadata;
@@ -445,11 +466,6 @@ TrajectoryFile readTrajectory(const std::string& path) {
                        VecX<double>::Zero(static_cast<Eigen::Index>(s.component_names[v].size())));
 
   // --- rows ---
-  const int rows = static_cast<int>(lines.size()) - 1;
-  if (rows != N + 1)
-    throw TrajectoryFormatError(path, static_cast<int>(lines.size()), 0,
-                                "the file has " + std::to_string(rows) + " data rows, the sidecar says " +
-                                    std::to_string(N) + " intervals (" + std::to_string(N + 1) + " rows)");
   for (int k = 0; k <= N; ++k) {
     const int line_no = k + 2;
     const std::vector<std::string> fields = splitFields(lines[k + 1]);

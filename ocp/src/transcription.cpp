@@ -114,7 +114,14 @@ Transcription::Point Transcription::pointFrom(const Solution& s) const {
     const auto& vals = s.values[it - s.variable_names.begin()];
     const auto& nodes = problem_.variableNodes(b.variable);
     const std::size_t pos = std::find(nodes.begin(), nodes.end(), b.node) - nodes.begin();
-    if (pos < vals.size() && vals[pos].size() == b.nx && vals[pos].allFinite()) x[i] = vals[pos];
+    if (pos < vals.size()) {
+      if (vals[pos].size() != b.nx || !vals[pos].allFinite())
+        throw std::invalid_argument("warm start: '" + name + "' at node " + std::to_string(b.node) + " has " +
+                                    std::to_string(vals[pos].size()) + " values" +
+                                    (vals[pos].allFinite() ? "" : " (not all finite)") + " in the solution, the problem's has " +
+                                    std::to_string(b.nx));
+      x[i] = vals[pos];
+    }
     // Into the bounds, as initialPoint: a state fixed since that solution (a new initial state,
     // receding-horizon style) starts at its new value.
     for (int c = 0; c < b.nx; ++c)
@@ -147,6 +154,19 @@ TermArgs<double> Transcription::argsAt(const Instance& inst, const Point& x, std
 
 void Transcription::evaluate(const Instance& inst, const Point& x, VecX<double>& value,
                              std::vector<MatX<double>>* jac) const {
+  const Term& term = termOf(inst);
+  try {
+    evaluateUnnamed(inst, x, value, jac);
+  } catch (const std::out_of_range& e) {  // an argument the term was not given (TermArgs)
+    throw std::out_of_range("term '" + term.name + "' at node " + std::to_string(inst.node) + ": " + e.what());
+  }
+  if (!value.allFinite()) {
+    throw std::domain_error("term '" + term.name + "' is not finite at node " + std::to_string(inst.node));
+  }
+}
+
+void Transcription::evaluateUnnamed(const Instance& inst, const Point& x, VecX<double>& value,
+                                    std::vector<MatX<double>>* jac) const {
   const Term& term = termOf(inst);
   std::vector<VecX<double>> storage;
   const TermArgs<double> args = argsAt(inst, x, storage);
@@ -185,9 +205,6 @@ void Transcription::evaluate(const Instance& inst, const Point& x, VecX<double>&
       for (std::size_t a = 0; a < inst.blocks.size(); ++a)
         if (inst.blocks[a] >= 0) (*jac)[a] = J.middleCols(offset[a], blocks_[inst.blocks[a]].ndx);
     }
-  }
-  if (!value.allFinite()) {
-    throw std::domain_error("term '" + term.name + "' is not finite at node " + std::to_string(inst.node));
   }
 }
 

@@ -35,9 +35,12 @@ Result Solver::solve(const ocp::Problem& problem, const Options& options, const 
   Result result;
   result.solver = name();
   try {
-    if (!(options.constraint_tolerance > 0.0) || options.max_iterations < 0 || !(options.max_time_s > 0.0))
-      throw std::invalid_argument("solver options: constraint_tolerance and max_time_s must be positive, "
-                                  "max_iterations non-negative");
+    auto refuse = [](const char* what, double value, const char* rule) {
+      throw std::invalid_argument(std::string("solver options: ") + what + " = " + std::to_string(value) + " " + rule);
+    };
+    if (!(options.constraint_tolerance > 0.0)) refuse("constraint_tolerance", options.constraint_tolerance, "is not positive");
+    if (!(options.max_time_s > 0.0)) refuse("max_time_s", options.max_time_s, "is not positive");
+    if (options.max_iterations < 0) refuse("max_iterations", options.max_iterations, "is negative");
     if (options.threads < 1)
       throw std::invalid_argument("solver options: threads must be >= 1, got " + std::to_string(options.threads));
     const ocp::Transcription nlp(problem);

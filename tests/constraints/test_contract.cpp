@@ -248,6 +248,10 @@ TEST(FrameTerms, TargetTiltAndHeightByHand) {
                 2 * std::tan((M_PI - 0.005) / 2), 1e-6)
         << static_cast<int>(mode);
   EXPECT_THROW(FrameTarget(model, StateLayout::Configuration, "no_such_frame", at_tip, TargetMode::Pose), std::out_of_range);
+  // A sheared "rotation" would be met by another orientation than the one meant.
+  SE3<double> sheared = at_tip;
+  sheared.R.col(1) += 0.5 * sheared.R.col(0);
+  EXPECT_THROW(FrameTarget(model, StateLayout::Configuration, "tip", sheared, TargetMode::Pose), std::invalid_argument);
   EXPECT_THROW(FrameTilt::lowerBounds(4.0), std::invalid_argument);
 }
 
@@ -265,6 +269,9 @@ TEST(JointLimits, BoundsFromTheUrdfOnLinearCoordinatesOnly) {
   EXPECT_FALSE(std::isfinite(d.upper[0][0]));
   auto bad = p.addState("bad", 3);
   EXPECT_THROW(setJointLimitBounds(p, bad, *model, ocp::NodeSet::all()), std::invalid_argument);
+  // An input of the configuration's size (torques of a fixed-base arm) is not a configuration.
+  auto tau = p.addInput("tau", model->nq);
+  EXPECT_THROW(setJointLimitBounds(p, tau, *model, ocp::NodeSet::inputs()), std::invalid_argument);
 }
 
 }  // namespace

@@ -104,6 +104,17 @@ TEST(BadInput, NegativeMassNamesTheLink) {
   expectThrowNaming<UrdfError>([&] { buildModelFromUrdfString(urdf); }, {"'arm'", "negative mass"});
 }
 
+// urdfdom returns a model after an unreadable number, with that element dropped (the link then had
+// no inertia, or zero mass): refused, with urdfdom's own message.
+TEST(BadInput, UnreadableNumbersAreErrorsNotMissingInertias) {
+  for (const std::string& inertial :
+       {std::string(R"(<inertial><mass value="1"/><inertia ixx="nan" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)"),
+        std::string(R"(<inertial><mass value="abc"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>)")}) {
+    expectThrowNaming<UrdfError>([&] { buildModelFromUrdfString(oneJointUrdf(inertial, kGoodLimit), {}, "spliced.urdf"); },
+                                 {"spliced.urdf", "urdfdom reported errors"});
+  }
+}
+
 TEST(BadInput, InertiaNotPositiveSemiDefiniteNamesTheLink) {
   // Eigenvalues of [[1, 2, 0], [2, 1, 0], [0, 0, 1]] are -1, 1, 3.
   const std::string urdf = oneJointUrdf(

@@ -184,6 +184,9 @@ TEST(MarmUrdf, RefusesBadParametersNamingThem) {
   p.shin_length = std::nan("");
   EXPECT_NE(message(p).find("shin_length"), std::string::npos) << message(p);
   p = {};
+  p.thigh_length = 1e300;  // finite, but its inertias overflowed to "-nan" in the URDF
+  EXPECT_NE(message(p).find("thigh_length must be at most 100 m"), std::string::npos) << message(p);
+  p = {};
   p.shin_length = 0.1;  // shorter than the wrist yaw module
   EXPECT_NE(message(p).find("wrist_yaw_length"), std::string::npos) << message(p);
   p = {};

@@ -2,6 +2,8 @@
 // instance's tangent Jacobian against central finite differences (Euclidean and manifold states).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "marmot/dynamics/explicit_integrators.hpp"
 #include "marmot/dynamics/urdf.hpp"
 #include "marmot/ocp/derivative_check.hpp"
@@ -215,6 +217,49 @@ TEST(Transcription, RejectsTermsReadingMissingNodes) {
   EXPECT_THROW(p.setBounds(x, NodeSet::all(), VecX<double>::Constant(1, 1), VecX<double>::Constant(1, 0)),
                std::invalid_argument);
   EXPECT_THROW(NodeSet::range(0, 9).resolve(5), std::out_of_range);
+}
+
+// Mistakes a user makes while writing a problem, each refused by name instead of a crash, a check
+// that checks nothing, or a solve from the wrong start.
+TEST(Transcription, RefusesCommonProblemMistakesByName) {
+  Problem p = restToRest(4, 0.25, Eigen::Vector2d(0, 0));
+  const auto u = p.variableByName("u");
+  // A term reading an argument it was not given (it read past the span: SIGSEGV).
+  Problem bad = p;
+  bad.addResidual("reads_two", NodeSet::inputs(), {u}, makeTerm(1, [](const auto& in, auto r) { r[0] = in[1][0]; }));
+  {
+    const Transcription nlp(bad);
+    VecX<double> r;
+    try {
+      nlp.evaluate(nlp.instances().back(), nlp.initialPoint(), r, nullptr);
+      ADD_FAILURE() << "no exception";
+    } catch (const std::out_of_range& e) {
+      EXPECT_NE(std::string(e.what()).find("term 'reads_two'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("argument 1"), std::string::npos) << e.what();
+    }
+  }
+  {
+    const Transcription nlp(p);
+    // A misspelt term name for the derivative check: it would check nothing and pass.
+    DerivativeCheckOptions typo;
+    typo.terms = {"dynamic"};
+    EXPECT_THROW(checkDerivatives(nlp, nlp.initialPoint(), typo), std::invalid_argument);
+    // A warm start whose variable has another size than the problem's.
+    Solution other = nlp.solution(nlp.initialPoint());
+    const auto at = std::find(other.variable_names.begin(), other.variable_names.end(), "x") - other.variable_names.begin();
+    for (auto& v : other.values[at]) v = VecX<double>::Zero(3);
+    EXPECT_THROW(nlp.pointFrom(other), std::invalid_argument);
+  }
+  p.addResidual("effort", NodeSet::inputs(), {u}, makeTerm(1, [](const auto& in, auto r) { r = in[0]; }));
+  // Two terms of one name: Solution::term could not tell them apart.
+  EXPECT_THROW(p.addResidual("effort", NodeSet::inputs(), {u}, makeTerm(1, [](const auto& in, auto r) { r = in[0]; })),
+               std::invalid_argument);
+  // The shooting defects are built on the time they see: a free final time after them is refused.
+  EXPECT_THROW(p.setFreeFinalTime(1.0, 0.5, 2.0), std::logic_error);
+  // A second state's dynamics are named after it.
+  auto y = p.addState("y", 2);
+  p.setDynamics(y, u, doubleIntegrator(), std::make_shared<RungeKutta4>());
+  EXPECT_EQ(p.terms().back().name, "dynamics_y");
 }
 
 }  // namespace

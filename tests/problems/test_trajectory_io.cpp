@@ -10,6 +10,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "marmot/ocp/trajectory_io.hpp"
 
 namespace marmot::ocp {
@@ -194,6 +197,24 @@ TEST(TrajectoryIo, UnwritablePlacesGiveAnErrorNamingTheFileAndLeaveNothing) {
   }
 }
 
+TEST(TrajectoryIo, NeverReplacesAFifoOrWritesHalfAPair) {
+  TempDir dir;
+  // A rename would have replaced the FIFO by a regular file (as root, --out /dev/null: the device).
+  const std::string fifo = dir.file("pipe.csv");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    writeTrajectory(fifo, sampleSolution(), sampleMetadata());
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("a FIFO"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  // The sidecar's name is taken: the CSV must not be renamed into place without it.
+  fs::create_directories(dir.path / "half.csv.json");
+  EXPECT_THROW(writeTrajectory(dir.file("half.csv"), sampleSolution(), sampleMetadata()), std::runtime_error);
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"half.csv.json", "pipe.csv"}));
+}
+
 TEST(TrajectoryIo, RefusesSolutionsTheFormatCannotHold) {
   TempDir dir;
   Solution s = sampleSolution();
@@ -345,6 +366,13 @@ TEST_F(CorruptTrajectory, MissingRow) {
   ls.pop_back();
   writeLines(ls);
   expectRefused(path, 5, 0, "4 data rows");
+}
+TEST_F(CorruptTrajectory, HugeNodeCountIsRefusedBeforeAnythingIsSizedByIt) {
+  // 1e7 nodes (under the format's cap): sizing the variables first took gigabytes before refusing.
+  const std::size_t at = sidecar.find("\"nodes\": 4");
+  ASSERT_NE(at, std::string::npos) << sidecar;
+  spit(path + ".json", sidecar.substr(0, at) + "\"nodes\": 10000000" + sidecar.substr(at + 10));
+  expectRefused(path, 6, 0, "5 data rows, the sidecar says 10000000 intervals");
 }
 TEST_F(CorruptTrajectory, TruncatedMidRow) {
   spit(path, csv.substr(0, csv.size() - 5));

@@ -29,6 +29,16 @@ void requirePositive(const char* name, double value) {
                                 number(value));
 }
 
+/// Lengths and radii: positive, and at most 100 m (beyond, the generated inertias overflow: a
+/// 1e300 m thigh gave "-nan" moments in the URDF).
+void requireLength(const char* name, double value) {
+  requirePositive(name, value);
+  constexpr double kMaxLength = 100.0;
+  if (value > kMaxLength)
+    throw std::invalid_argument("MARM parameter " + std::string(name) + " must be at most " + number(kMaxLength) +
+                                " m, got " + number(value));
+}
+
 void requireLess(const char* small_name, double small, const char* large_name, double large) {
   if (!(small < large))
     throw std::invalid_argument("MARM parameter " + std::string(small_name) + " (" + number(small) +
@@ -114,22 +124,22 @@ double MarmParameters::totalMass() const {
 }
 
 void MarmParameters::validate() const {
-  requirePositive("thigh_length", thigh_length);
-  requirePositive("shin_length", shin_length);
-  requirePositive("pelvis_radius", pelvis_radius);
-  requirePositive("pelvis_height", pelvis_height);
-  requirePositive("hip_mount_radius", hip_mount_radius);
-  requirePositive("hip_yaw_length", hip_yaw_length);
-  requirePositive("pitch_offset", pitch_offset);
-  requirePositive("wrist_yaw_length", wrist_yaw_length);
-  requirePositive("ankle_length", ankle_length);
-  requirePositive("distal_length", distal_length);
-  requirePositive("large_module_radius", large_module_radius);
-  requirePositive("small_module_radius", small_module_radius);
-  requirePositive("large_link_radius", large_link_radius);
-  requirePositive("small_link_radius", small_link_radius);
-  requirePositive("sirom_radius", sirom_radius);
-  requirePositive("sirom_thickness", sirom_thickness);
+  requireLength("thigh_length", thigh_length);
+  requireLength("shin_length", shin_length);
+  requireLength("pelvis_radius", pelvis_radius);
+  requireLength("pelvis_height", pelvis_height);
+  requireLength("hip_mount_radius", hip_mount_radius);
+  requireLength("hip_yaw_length", hip_yaw_length);
+  requireLength("pitch_offset", pitch_offset);
+  requireLength("wrist_yaw_length", wrist_yaw_length);
+  requireLength("ankle_length", ankle_length);
+  requireLength("distal_length", distal_length);
+  requireLength("large_module_radius", large_module_radius);
+  requireLength("small_module_radius", small_module_radius);
+  requireLength("large_link_radius", large_link_radius);
+  requireLength("small_link_radius", small_link_radius);
+  requireLength("sirom_radius", sirom_radius);
+  requireLength("sirom_thickness", sirom_thickness);
   requirePositive("pelvis_mass", pelvis_mass);
   requirePositive("limb_mass", limb_mass);
   const MarmLimbMassShares& s = limb_mass_shares;
@@ -167,8 +177,8 @@ void MarmParameters::validate() const {
   if (tile_on_arm) {
     if (*tile_on_arm < 1 || *tile_on_arm > 3)
       throw std::invalid_argument("MARM tile_on_arm must be 1, 2 or 3, got " + std::to_string(*tile_on_arm));
-    requirePositive("tile.across_flats", tile.across_flats);
-    requirePositive("tile.thickness", tile.thickness);
+    requireLength("tile.across_flats", tile.across_flats);
+    requireLength("tile.thickness", tile.thickness);
     requirePositive("tile.mass", tile.mass);
   }
 }

@@ -25,7 +25,14 @@ struct TermArgs {
   double time = 0.0;
   double dt = 0.0;
 
-  const VecX<S>& operator[](std::size_t i) const { return values[i]; }
+  /// Throws std::out_of_range when the term reads an argument it was not given (the transcription
+  /// adds the term's name): a lambda reading in[1] on one argument must not read past the span.
+  const VecX<S>& operator[](std::size_t i) const {
+    if (i >= values.size())
+      throw std::out_of_range("the term reads argument " + std::to_string(i) + " but has " +
+                              std::to_string(values.size()) + " argument(s)");
+    return values[i];
+  }
   std::size_t size() const { return values.size(); }
 };
 

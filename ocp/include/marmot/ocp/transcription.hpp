@@ -75,6 +75,8 @@ class Transcription {
   Solution solution(const Point& x) const;
 
  private:
+  /// evaluate() without the term's name on errors.
+  void evaluateUnnamed(const Instance& inst, const Point& x, VecX<double>& value, std::vector<MatX<double>>* jac) const;
   TermArgs<double> argsAt(const Instance& inst, const Point& x, std::vector<VecX<double>>& storage) const;
 
   const Problem& problem_;
