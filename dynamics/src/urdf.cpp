@@ -90,6 +90,11 @@ class TreeBuilder {
     body_links_.assign(model_.njoints(), {});
     body_links_[carrier].push_back(root->name);
     walk(*root, carrier, SE3<double>::Identity());
+    // Kept in Joint::damping/friction, but RNEA, ABA and CRBA are those of rigid bodies: say so, a
+    // simulator that applies them (MuJoCo) differs by the damping torque.
+    if (!dissipative_.empty())
+      warn("joint(s) " + dissipative_ +
+           " declare <dynamics> damping or friction, which the rigid-body algorithms leave out");
     model_.finalize();
     reportMasslessBodies();
     return std::move(model_);
@@ -204,6 +209,7 @@ class TreeBuilder {
       if (uj->dynamics) {
         j.damping = uj->dynamics->damping;
         j.friction = uj->dynamics->friction;
+        if (j.damping != 0.0 || j.friction != 0.0) dissipative_ += (dissipative_.empty() ? "'" : ", '") + j.name + "'";
       }
       if (uj->mimic) warn("joint '" + uj->name + "' mimics '" + uj->mimic->joint_name + "': modelled as independent");
       const JointIndex index = model_.addJoint(j, inertia);
@@ -228,6 +234,7 @@ class TreeBuilder {
 
   const UrdfOptions& options_;
   std::string source_;
+  std::string dissipative_;  ///< joints with nonzero <dynamics> damping or friction, quoted
   Model model_;
   std::vector<std::vector<std::string>> body_links_;
 };

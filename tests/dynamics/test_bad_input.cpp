@@ -115,6 +115,23 @@ TEST(BadInput, UnreadableNumbersAreErrorsNotMissingInertias) {
   }
 }
 
+// Joint damping and friction are kept in the model but the rigid-body algorithms leave them out:
+// a warning names the joints (a simulator that applies them differs by that torque).
+TEST(BadInput, JointDampingTheDynamicsLeaveOutIsAWarningNamingTheJoint) {
+  std::vector<std::string> warnings;
+  UrdfOptions opt;
+  opt.on_warning = [&](const std::string& w) { warnings.push_back(w); };
+  const Model model =
+      buildModelFromUrdfString(oneJointUrdf(kGoodInertial, kGoodLimit + R"(<dynamics damping="0.5" friction="0"/>)"), opt);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("'hinge'"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("damping"), std::string::npos) << warnings[0];
+  EXPECT_EQ(model.joints[model.jointIndex("hinge")].damping, 0.5);
+  warnings.clear();
+  buildModelFromUrdfString(oneJointUrdf(kGoodInertial, kGoodLimit + R"(<dynamics damping="0" friction="0"/>)"), opt);
+  EXPECT_TRUE(warnings.empty());
+}
+
 TEST(BadInput, InertiaNotPositiveSemiDefiniteNamesTheLink) {
   // Eigenvalues of [[1, 2, 0], [2, 1, 0], [0, 0, 1]] are -1, 1, 3.
   const std::string urdf = oneJointUrdf(
