@@ -141,15 +141,29 @@ int Problem::resolveNode(VariableRef ref, int node) const {
   return (k < 0 || k > last) ? -1 : k;
 }
 
+namespace {
+
+/// A value given for a whole variable: the right size and finite, or an error naming the caller,
+/// the variable and the first bad component.
+void checkValue(const char* caller, const char* what, const Variable& var, const VecX<double>& value) {
+  const std::string where = std::string("Problem::") + caller + ": " + what + " for '" + var.name + "'";
+  if (value.size() != var.nx())
+    throw std::invalid_argument(where + " has size " + std::to_string(value.size()) + ", expected " +
+                                std::to_string(var.nx()));
+  for (int i = 0; i < var.nx(); ++i)
+    if (!std::isfinite(value[i]))
+      throw std::invalid_argument(where + " is not finite in component " + var.component_names[i] + " (" +
+                                  std::to_string(value[i]) + ")");
+}
+
+}  // namespace
+
 void Problem::setParameterValue(VariableRef p, const NodeSet& nodes, const VecX<double>& value) {
   const Variable& v = variable(p);
   if (v.kind != VariableKind::Parameter)
     throw std::invalid_argument("Problem::setParameterValue: '" + v.name + "' is a " + toString(v.kind) +
                                 ", not a parameter");
-  if (value.size() != v.nx() || !value.allFinite())
-    throw std::invalid_argument("Problem::setParameterValue: value for '" + v.name + "' has size " +
-                                std::to_string(value.size()) + " (expected " + std::to_string(v.nx()) +
-                                ") or non-finite entries");
+  checkValue("setParameterValue", "value", v, value);
   for (int k : nodes.resolve(N_)) data_[p.index].parameter_values[k] = value;
 }
 
@@ -240,10 +254,7 @@ void Problem::setBounds(VariableRef v, const NodeSet& nodes, const VecX<double>&
 
 void Problem::setInitialGuess(VariableRef v, const NodeSet& nodes, const VecX<double>& value) {
   const Variable& var = variable(v);
-  if (value.size() != var.nx() || !value.allFinite())
-    throw std::invalid_argument("Problem::setInitialGuess: guess for '" + var.name + "' has size " +
-                                std::to_string(value.size()) + " (expected " + std::to_string(var.nx()) +
-                                ") or non-finite entries");
+  checkValue("setInitialGuess", "guess", var, value);
   const std::size_t n = variableNodes(v.index).size();
   for (int k : nodes.resolve(N_)) {
     if (var.kind == VariableKind::Single) k = 0;
@@ -263,10 +274,7 @@ void Problem::pinState(VariableRef x, int node, const VecX<double>& value, const
   const Variable& var = variable(x);
   if (var.kind != VariableKind::State)
     throw std::invalid_argument(std::string("Problem::") + caller + ": '" + var.name + "' is not a state");
-  if (value.size() != var.nx() || !value.allFinite())
-    throw std::invalid_argument(std::string("Problem::") + caller + ": value for '" + var.name + "' has size " +
-                                std::to_string(value.size()) + " (expected " + std::to_string(var.nx()) +
-                                ") or non-finite entries");
+  checkValue(caller, "value", var, value);
   if (var.space->isEuclidean()) {
     VariableData& d = data_[x.index];
     if (d.pinned.empty()) d.pinned.resize(d.guess.size());

@@ -251,6 +251,13 @@ TEST(Transcription, RefusesCommonProblemMistakesByName) {
     EXPECT_THROW(nlp.pointFrom(other), std::invalid_argument);
   }
   p.addResidual("effort", NodeSet::inputs(), {u}, makeTerm(1, [](const auto& in, auto r) { r = in[0]; }));
+  // A NaN in a guess: the component is named.
+  try {
+    p.setInitialGuess(p.variableByName("x"), NodeSet::all(), Eigen::Vector2d(0.0, NAN));
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("component vel"), std::string::npos) << e.what();
+  }
   // Two terms of one name: Solution::term could not tell them apart.
   EXPECT_THROW(p.addResidual("effort", NodeSet::inputs(), {u}, makeTerm(1, [](const auto& in, auto r) { r = in[0]; })),
                std::invalid_argument);
