@@ -1,18 +1,23 @@
 // `marmot robot-sim --urdf FILE --port PORT [--weld LINK]`: the robot side of the UDP link, a
 // joint-level controller backed by MuJoCo that obeys the stream and holds position with damping
-// when commands stop for longer than its timeout. Runs until SIGINT/SIGTERM (a flag set by the
-// handler) or --duration; prints its counters as JSON on stdout at the end.
+// when commands stop for longer than its timeout. Each `marmot stream` is a session: a new one is
+// accepted once the previous one has stopped (docs/protocol.md). Runs until SIGINT/SIGTERM (a flag
+// set by the handler; it also ends the loop's sleep) or --duration; prints its counters as JSON on
+// stdout at the end. A wrong option is a usage error naming it and its value (exit 2).
 #include <signal.h>
 
 #include <atomic>
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "commands/robot_sim_command.hpp"
 #include "common/json_output.hpp"
 #include "common/usage_error.hpp"
 #include "marmot/dynamics/urdf.hpp"
+#include "marmot/executor/executor.hpp"
 #include "marmot/executor/loop_clock.hpp"
 #include "marmot/executor/udp_robot_endpoint.hpp"
 
@@ -29,8 +34,23 @@ struct RobotSimArgs {
   bool allow_remote = false;
 };
 
+void checkRobotSimArgs(const RobotSimArgs& a) {
+  requireOption(a.port >= 1 && a.port <= 65535, "--port", a.port, "must be in 1..65535");
+  requireOption(a.rate >= executor::kMinRateHz && a.rate <= executor::kMaxRateHz, "--rate", a.rate,
+                "the joint controller rate must be in [1, 100000] Hz");
+  requireOption(std::isfinite(a.timeout) && a.timeout > 0, "--timeout", a.timeout, "must be finite and > 0 s");
+  requireOption(std::isfinite(a.hold_stiffness) && a.hold_stiffness >= 0, "--hold-stiffness", a.hold_stiffness,
+                "must be finite and >= 0 (the hold would not hold the robot)");
+  requireOption(std::isfinite(a.hold_damping) && a.hold_damping >= 0, "--hold-damping", a.hold_damping,
+                "must be finite and >= 0 (the hold would not hold the robot)");
+  requireOption(std::isfinite(a.duration) && a.duration >= 0, "--duration", a.duration,
+                "must be a finite number of seconds >= 0 (0: run until Ctrl-C)");
+  if (!executor::isLoopback(a.bind) && !a.allow_remote)
+    throw UsageError("--bind " + a.bind + " is not a loopback address; add --allow-remote to accept another machine");
+}
+
 void runRobotSim(const RobotSimArgs& a) {
-  if (a.port < 1 || a.port > 65535) throw UsageError("--port must be in 1..65535");
+  checkRobotSimArgs(a);
   const Model model = buildModelFromUrdfFile(a.urdf);
   std::vector<std::string> joints;
   std::vector<double> limits;
@@ -52,8 +72,6 @@ void runRobotSim(const RobotSimArgs& a) {
   o.command_timeout = a.timeout;
   o.hold_stiffness = a.hold_stiffness;
   o.hold_damping = a.hold_damping;
-  if (!executor::isLoopback(a.bind) && !a.allow_remote)
-    throw UsageError("--bind " + a.bind + " is not a loopback address; add --allow-remote to accept another machine");
   executor::UdpRobotEndpoint endpoint(sim, o);
 
   struct sigaction action {};
@@ -66,9 +84,10 @@ void runRobotSim(const RobotSimArgs& a) {
             << a.timeout * 1e3 << " ms without commands; Ctrl-C to stop" << std::endl;
   std::thread timer;
   if (a.duration > 0)
-    timer = std::thread([&] {
-      const std::int64_t end = executor::monotonicNowNs() + static_cast<std::int64_t>(a.duration * 1e9);
-      while (!g_stop.load() && executor::monotonicNowNs() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    timer = std::thread([&] {  // the loop's sleep looks at g_stop at least every 20 ms
+      const std::int64_t start = executor::monotonicNowNs();
+      while (!g_stop.load() && (executor::monotonicNowNs() - start) * 1e-9 < a.duration)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
       g_stop.store(true);
     });
   endpoint.run(g_stop);
@@ -78,8 +97,9 @@ void runRobotSim(const RobotSimArgs& a) {
   json rejects = json::object();
   for (int i = 1; i < executor::protocol::kDecodeErrorCount; ++i)
     if (s.rejects.counts[i]) rejects[executor::protocol::toString(executor::protocol::DecodeError(i))] = s.rejects.counts[i];
-  printJson({{"cycles", s.cycles}, {"commands_received", s.commands_received}, {"commands_lost", s.commands_lost},
-             {"commands_stale", s.commands_stale}, {"heartbeats_received", s.heartbeats_received},
+  printJson({{"cycles", s.cycles}, {"sessions", s.sessions}, {"commands_received", s.commands_received},
+             {"commands_lost", s.commands_lost}, {"commands_stale", s.commands_stale},
+             {"commands_refused", s.commands_refused}, {"heartbeats_received", s.heartbeats_received},
              {"states_sent", s.states_sent}, {"hold_events", s.hold_events}, {"rejected", s.rejects.total()},
              {"rejected_by_reason", rejects}, {"holding", s.holding}});
 }

@@ -1,7 +1,9 @@
 // `marmot stream <trajectory> --urdf FILE --backend mujoco|udp://127.0.0.1:PORT|dry-run`:
-// validates the trajectory, streams it at the controller rate with a progress line on stderr, and
-// prints the result (tracking, timing, link counters, abort reason) as JSON on stdout. SIGINT stops
-// the stream in a controlled way: the handler only sets a flag that the loop reads.
+// validates the options (a wrong one is a usage error naming it and its value, exit 2) and the
+// trajectory (it must command every actuated joint of the URDF), streams it at the controller rate
+// with a progress line on stderr, and prints the result (tracking, timing, link counters, abort
+// reason) as JSON on stdout. SIGINT and SIGTERM stop the stream in a controlled way: the handler
+// only sets a flag that the loop reads (it also ends the loop's sleep).
 #include "commands/stream_command.hpp"
 
 #include <signal.h>
@@ -9,10 +11,12 @@
 
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "common/json_output.hpp"
 #include "common/usage_error.hpp"
@@ -126,11 +130,42 @@ json resultJson(const executor::ExecutorResult& r, const std::string& backend) {
   return out;
 }
 
+/// Every option on its own, and the combinations, before anything is loaded or opened.
+void checkStreamArgs(const StreamArgs& a) {
+  const auto finite_at_least = [](double x, double lo) { return std::isfinite(x) && x >= lo; };
+  const auto finite_positive = [](double x) { return std::isfinite(x) && x > 0; };
+  requireOption(a.rate >= executor::kMinRateHz && a.rate <= executor::kMaxRateHz, "--rate", a.rate,
+                "the controller rate must be in [1, 100000] Hz");
+  requireOption(a.slowdown >= 1e-3 && a.slowdown <= 1e3, "--slowdown", a.slowdown, "must be in [0.001, 1000]");
+  if (a.stiffness) requireOption(finite_at_least(*a.stiffness, 0), "--stiffness", *a.stiffness, "must be finite and >= 0");
+  if (a.damping) requireOption(finite_at_least(*a.damping, 0), "--damping", *a.damping, "must be finite and >= 0");
+  requireOption(finite_positive(a.saturation_angle), "--saturation-angle", a.saturation_angle, "must be finite and > 0");
+  requireOption(finite_at_least(a.damping_ratio, 0), "--damping-ratio", a.damping_ratio, "must be finite and >= 0");
+  requireOption(finite_positive(a.max_tracking_error), "--max-tracking-error", a.max_tracking_error,
+                "must be finite and > 0");
+  requireOption(finite_positive(a.feedback_timeout), "--feedback-timeout", a.feedback_timeout, "must be finite and > 0");
+  requireOption(a.max_missed >= 1, "--max-missed", a.max_missed, "must be >= 1");
+  requireOption(finite_at_least(a.final_hold, 0), "--final-hold", a.final_hold, "must be finite and >= 0");
+  parseFeedforward(a.feedforward);
+
+  const bool mujoco = a.backend == "mujoco", udp = a.backend.rfind("udp://", 0) == 0;
+  if (!mujoco && !udp && a.backend != "dry-run")
+    throw UsageError("--backend must be mujoco, dry-run or udp://HOST:PORT, not '" + a.backend + "'");
+  if (!mujoco) {
+    if (!a.weld.empty())
+      throw UsageError("--weld applies to the mujoco backend" +
+                       std::string(udp ? " (give it to 'marmot robot-sim')" : ", not " + a.backend));
+    if (a.floating_base) throw UsageError("--floating-base applies to the mujoco backend, not " + a.backend);
+    if (!a.report_link.empty()) throw UsageError("--report-link needs the mujoco backend, not " + a.backend);
+  }
+  if (a.fast && udp) throw UsageError("--fast needs the mujoco or dry-run backend");
+  if (a.floating_base && a.weld.empty())
+    throw UsageError("--floating-base needs --weld LINK: nothing else holds the floating base, and the robot would "
+                     "fall under gravity");
+}
+
 void runStream(const StreamArgs& a) {
-  if (!(a.rate > 0)) throw UsageError("--rate must be > 0");
-  if (!(a.slowdown >= 1e-3)) throw UsageError("--slowdown must be >= 0.001");
-  if (!(a.saturation_angle > 0) || !(a.damping_ratio >= 0))
-    throw UsageError("--saturation-angle must be > 0 and --damping-ratio >= 0");
+  checkStreamArgs(a);
   const Model model = buildModelFromUrdfFile(a.urdf, UrdfOptions{false, false, [](const std::string& w) {
                                                        std::cerr << "marmot: warning: " << w << "\n";
                                                      }});
@@ -147,7 +182,12 @@ void runStream(const StreamArgs& a) {
   }
   if (!a.quiet && !loaded.ignored_columns.empty())
     std::cerr << "marmot: " << loaded.ignored_columns.size() << " column(s) not streamed (not q/v/a/tau of a 1-DoF joint)\n";
-  executor::requireValidTrajectory(trajectory, model);  // before any backend is opened
+  // Before any backend is opened:
+  executor::requireValidTrajectory(trajectory, model);
+  executor::requireEveryJointCommanded(trajectory, model);
+  const Model& planned = floating ? *floating : model;  // the plan's --report-link position
+  if (!a.report_link.empty() && !planned.hasFrame(a.report_link))
+    throw UsageError("--report-link '" + a.report_link + "': model '" + model.name + "' has no link of that name");
 
   std::unique_ptr<executor::MujocoSimulation> sim;
   std::unique_ptr<executor::JointController> controller;
@@ -163,14 +203,14 @@ void runStream(const StreamArgs& a) {
     }
     for (int j = 0; j < trajectory.joints(); ++j) o.initial_positions.emplace_back(joints[j], trajectory.q.front()[j]);
     sim = std::make_unique<executor::MujocoSimulation>(a.urdf, joints, o);
+    if (!a.report_link.empty() && !sim->hasBody(a.report_link))
+      throw UsageError("--report-link '" + a.report_link + "': the MuJoCo model of '" + a.urdf +
+                       "' has no body of that name (a link merged into its parent?)");
     Eigen::VectorXd limits(trajectory.joints());
     for (int j = 0; j < trajectory.joints(); ++j) limits[j] = model.joints[model.jointIndex(joints[j])].effort;
     sim->setEffortLimits(limits);
     controller = std::make_unique<executor::MujocoController>(*sim);
-  } else if (a.backend.rfind("udp://", 0) == 0) {
-    if (a.floating_base || !a.report_link.empty())
-      throw UsageError("--floating-base and --report-link apply to the mujoco backend");
-    if (!a.weld.empty()) throw UsageError("--weld applies to the mujoco backend (give it to 'marmot robot-sim')");
+  } else {  // udp:// (checkStreamArgs)
     executor::UdpControllerOptions o;
     try {
       o.robot = executor::parseUdpEndpoint(a.backend);
@@ -181,8 +221,6 @@ void runStream(const StreamArgs& a) {
     if (!executor::isLoopback(o.robot.host) && !a.allow_remote)
       throw UsageError("--backend " + a.backend + " is not a loopback address; add --allow-remote to stream to another machine");
     controller = std::make_unique<executor::UdpController>(joints, o);
-  } else {
-    throw UsageError("--backend must be mujoco, dry-run or udp://HOST:PORT, not '" + a.backend + "'");
   }
 
   executor::ExecutorOptions options;
@@ -216,31 +254,31 @@ void runStream(const StreamArgs& a) {
     };
   }
   std::unique_ptr<executor::LoopClock> clock;
-  if (a.fast) {
-    if (a.backend != "mujoco" && a.backend != "dry-run") throw UsageError("--fast needs the mujoco or dry-run backend");
-    clock = std::make_unique<executor::SimulatedClock>();
-  }
+  if (a.fast) clock = std::make_unique<executor::SimulatedClock>();
 
-  struct sigaction action {}, previous{};
+  struct sigaction action {}, previous_int{}, previous_term{};
   action.sa_handler = onInterrupt;
   sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, &previous);
+  sigaction(SIGINT, &action, &previous_int);
+  sigaction(SIGTERM, &action, &previous_term);
+  const auto restoreSignals = [&] {
+    sigaction(SIGINT, &previous_int, nullptr);
+    sigaction(SIGTERM, &previous_term, nullptr);
+  };
   executor::Executor ex(model, *controller, options, clock.get());
-  if (!a.quiet) std::fprintf(stderr, "marmot: gains: %s\n", ex.gains(trajectory).summary().c_str());
   executor::ExecutorResult result;
   try {
+    if (!a.quiet) std::fprintf(stderr, "marmot: gains: %s\n", ex.gains(trajectory).summary().c_str());
     result = ex.run(trajectory);
   } catch (...) {
-    sigaction(SIGINT, &previous, nullptr);
+    restoreSignals();
     throw;
   }
-  sigaction(SIGINT, &previous, nullptr);
+  restoreSignals();
   if (!a.quiet) std::fprintf(stderr, "\n%s\n", result.summary().c_str());
   json out = resultJson(result, a.backend);
   if (!a.report_link.empty()) {
-    if (!sim) throw UsageError("--report-link needs the mujoco backend");
     // Where the link ends in the simulation against where the plan puts it at the last node.
-    const Model& planned = floating ? *floating : model;
     VecX<double> q = neutralConfiguration(planned);
     if (a.floating_base) {
       const auto last = readBasePoses(a.trajectory).last;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -68,6 +69,10 @@ JointMap mapJoints(const Model& model, const std::vector<std::string>& controlle
     map.column.push_back(*column);
     map.idx_v.push_back(model.joints[model.jointIndex(name)].idx_v);
   }
+  if (const auto missing = uncommandedJoints(model, controller_joints); !missing.empty())
+    problems.push_back(jointListText(missing) + " of model '" + model.name +
+                       "' not commanded by the controller: every actuated joint must be (an uncommanded joint "
+                       "gets no effort and falls)");
   if (!problems.empty()) {
     std::string text = "cannot stream this trajectory to this controller: ";
     for (std::size_t i = 0; i < problems.size(); ++i) text += (i ? "; " : "") + problems[i];
@@ -78,30 +83,60 @@ JointMap mapJoints(const Model& model, const std::vector<std::string>& controlle
   return map;
 }
 
+std::string num(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+/// Every bad option, each naming its field and value.
 void checkOptions(const ExecutorOptions& o, int joints) {
   const auto positive = [](double x) { return std::isfinite(x) && x > 0; };
   const auto nonnegative = [](double x) { return std::isfinite(x) && x >= 0; };
   std::vector<std::string> bad;
-  if (!positive(o.rate_hz) || o.rate_hz > 100000) bad.push_back("rate must be in (0, 100000] Hz");
-  if (!std::isfinite(o.slowdown) || o.slowdown < 1e-3) bad.push_back("slow-down factor must be >= 0.001");
-  if ((o.stiffness && !nonnegative(*o.stiffness)) || (o.damping && !nonnegative(*o.damping)))
-    bad.push_back("stiffness and damping must be >= 0");
+  const auto require = [&bad](bool ok, const char* field, double value, const char* rule) {
+    if (!ok) bad.push_back(std::string(field) + " = " + num(value) + ": " + rule);
+  };
+  require(o.rate_hz >= kMinRateHz && o.rate_hz <= kMaxRateHz, "rate_hz", o.rate_hz, "the rate must be in [1, 100000] Hz");
+  require(o.slowdown >= 1e-3 && o.slowdown <= 1e3, "slowdown", o.slowdown, "the slow-down factor must be in [0.001, 1000]");
+  if (o.stiffness) require(nonnegative(*o.stiffness), "stiffness", *o.stiffness, "must be finite and >= 0");
+  if (o.damping) require(nonnegative(*o.damping), "damping", *o.damping, "must be finite and >= 0");
   if (o.stiffness_per_joint.size() != 0 && o.stiffness_per_joint.size() != joints)
     bad.push_back("stiffness_per_joint needs one value per controller joint");
   if (o.damping_per_joint.size() != 0 && o.damping_per_joint.size() != joints)
     bad.push_back("damping_per_joint needs one value per controller joint");
-  if (!positive(o.ramp_speed) || !nonnegative(o.min_ramp_time)) bad.push_back("ramp speed must be > 0, minimum ramp time >= 0");
-  if (!nonnegative(o.final_hold) || !nonnegative(o.safe_hold_duration)) bad.push_back("hold durations must be >= 0");
-  if (!positive(o.safety.feedback_timeout)) bad.push_back("feedback timeout must be > 0");
-  if (!positive(o.safety.max_tracking_error)) bad.push_back("tracking error limit must be > 0");
-  if (o.safety.max_consecutive_missed < 1) bad.push_back("missed-deadline limit must be >= 1");
-  if (!nonnegative(o.safety.joint_limit_margin)) bad.push_back("joint limit margin must be >= 0");
+  for (Eigen::Index j = 0; j < o.stiffness_per_joint.size(); ++j)
+    require(nonnegative(o.stiffness_per_joint[j]), "stiffness_per_joint", o.stiffness_per_joint[j], "must be finite and >= 0");
+  for (Eigen::Index j = 0; j < o.damping_per_joint.size(); ++j)
+    require(nonnegative(o.damping_per_joint[j]), "damping_per_joint", o.damping_per_joint[j], "must be finite and >= 0");
+  require(positive(o.model_gains.saturation_angle), "model_gains.saturation_angle", o.model_gains.saturation_angle,
+          "must be finite and > 0");
+  require(nonnegative(o.model_gains.damping_ratio), "model_gains.damping_ratio", o.model_gains.damping_ratio,
+          "must be finite and >= 0");
+  require(positive(o.ramp_speed), "ramp_speed", o.ramp_speed, "the ramp speed must be finite and > 0");
+  require(nonnegative(o.min_ramp_time), "min_ramp_time", o.min_ramp_time, "must be finite and >= 0");
+  require(nonnegative(o.final_hold), "final_hold", o.final_hold, "the hold duration must be finite and >= 0");
+  require(nonnegative(o.safe_hold_duration), "safe_hold_duration", o.safe_hold_duration,
+          "the hold duration must be finite and >= 0");
+  require(positive(o.first_state_timeout), "first_state_timeout", o.first_state_timeout, "must be finite and > 0");
+  require(positive(o.safety.feedback_timeout), "safety.feedback_timeout", o.safety.feedback_timeout,
+          "the feedback timeout must be finite and > 0");
+  require(positive(o.safety.max_tracking_error), "safety.max_tracking_error", o.safety.max_tracking_error,
+          "the tracking error limit must be finite and > 0");
+  require(o.safety.max_consecutive_missed >= 1, "safety.max_consecutive_missed", o.safety.max_consecutive_missed,
+          "the missed-deadline limit must be >= 1");
+  require(nonnegative(o.safety.joint_limit_margin), "safety.joint_limit_margin", o.safety.joint_limit_margin,
+          "the joint limit margin must be finite and >= 0");
+  require(nonnegative(o.safety.hold_damping), "safety.hold_damping", o.safety.hold_damping, "must be finite and >= 0");
   if (!bad.empty()) {
     std::string text = "bad executor options: ";
     for (std::size_t i = 0; i < bad.size(); ++i) text += (i ? "; " : "") + bad[i];
     throw std::invalid_argument(text);
   }
 }
+
+/// The robot follows another stream's commands (it neither holds nor follows this one's).
+bool robotBusy(const StateFrame& s) { return s.robot_session != 0 && !s.follows_this_stream && !s.robot_holding; }
 
 }  // namespace
 
@@ -171,14 +206,27 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
   result.played_duration = interpolator.duration();
   result.gains = gains;
 
-  // 1. The robot's first state.
+  // 1. The robot's first state, once the robot is free (not following another stream's commands).
   StateFrame state;
   {
     const std::int64_t give_up = monotonicNowNs() + static_cast<std::int64_t>(options_.first_state_timeout * 1e9);
-    while (!controller_.readState(state)) {
-      if (monotonicNowNs() > give_up)
-        throw std::runtime_error("no state from the robot (" + controller_.describe() + ") within " +
-                                 std::to_string(options_.first_state_timeout) + " s: is it running?");
+    bool have_state = false;
+    while (!(have_state = controller_.readState(state)) || robotBusy(state)) {
+      if (options_.interrupt && options_.interrupt->load())
+        throw std::runtime_error("interrupted while waiting for the robot's first state");
+      if (monotonicNowNs() > give_up) {
+        const std::string waited = num(options_.first_state_timeout) + " s";
+        if (have_state) {
+          char session[16];
+          std::snprintf(session, sizeof session, "%08x", state.robot_session);
+          throw std::runtime_error("the robot (" + controller_.describe() + ") is following another stream's "
+                                   "commands (session " + session + ") and did not become free within " + waited +
+                                   ": is another 'marmot stream' running?");
+        }
+        const std::string problem = controller_.feedbackProblem();
+        throw std::runtime_error("no valid state from the robot (" + controller_.describe() + ") within " + waited +
+                                 (problem.empty() ? ": is it running?" : ": " + problem));
+      }
       controller_.keepAlive();
       MonotonicClock().sleepUntilNs(monotonicNowNs() + 10'000'000);
     }
@@ -202,8 +250,8 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
   const double stream_end = ramp_time + interpolator.duration();
   const double run_end = stream_end + options_.final_hold;
 
-  const auto expected_cycles = static_cast<std::size_t>(run_end / period) + 16;
-  TimingStatistics timing(period, std::min<std::size_t>(expected_cycles, 50'000'000));
+  const double expected_cycles = std::min(run_end / period + 16, 50e6);  // clamped before the cast
+  TimingStatistics timing(period, static_cast<std::size_t>(expected_cycles));
 
   // Gravity compensation at the measured position (safe hold, GravityCompensation; fixed base
   // only); joints of the trajectory that the controller lacks are taken at the current sample.
@@ -233,6 +281,7 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
   double played = 0;                // s of ramp + trajectory + hold played (frozen while paused)
   int consecutive_missed = 0;
   double next_progress = 0;
+  std::int64_t first_command_ns = -1;  // when the first command was sent (clock_)
   std::uint32_t sequence = 0;
   if (log) {
     log->logEvent(0.0, "start: " + controller_.describe() + ", ramp-in " + std::to_string(ramp_time) + " s");
@@ -243,7 +292,8 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
 
   for (;;) {
     const std::int64_t deadline = origin + k * period_ns;
-    clock_->sleepUntilNs(deadline);
+    if (options_.interrupt) clock_->sleepUntilNsOrStop(deadline, *options_.interrupt);  // a signal ends the sleep
+    else clock_->sleepUntilNs(deadline);
     const std::int64_t wake = clock_->nowNs();
     const double t_loop = loopTime(wake);
 
@@ -267,7 +317,12 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
         abort = AbortReason{AbortReason::Kind::ControllerError, std::string("reading the robot state failed: ") + e.what()};
       }
     }
-    if (!abort) abort = safety.checkFeedbackAge((wake - last_state_ns) * 1e-9);
+    if (!abort)
+      abort = safety.checkRobotFollows(state, first_command_ns < 0 ? -1.0 : (wake - first_command_ns) * 1e-9);
+    if (!abort && (abort = safety.checkFeedbackAge((wake - last_state_ns) * 1e-9))) {
+      const std::string problem = controller_.feedbackProblem();  // e.g. the robot's states are rejected
+      if (!problem.empty()) abort->text += "; " + problem;
+    }
     if (!abort) abort = safety.checkMissedDeadlines(consecutive_missed);
     const double tracking_now = (commanded_q - state.q).cwiseAbs().maxCoeff();
     if (!abort) abort = safety.checkTracking(commanded_q, state.q);
@@ -345,6 +400,7 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
       break;
     }
     ++result.commands_sent;
+    if (first_command_ns < 0) first_command_ns = clock_->nowNs();
     if (log) log->logCommand(t_loop, command);
     commanded_q = q_des;
     result.streamed = std::clamp(played - ramp_time, 0.0, interpolator.duration());
@@ -383,11 +439,12 @@ ExecutorResult Executor::run(const JointTrajectory& trajectory) {
     result.status = ExecutorResult::Status::Aborted;
     result.abort = *abort;
     if (log) log->logEvent(loopTime(clock_->nowNs()), std::string("abort (") + toString(abort->kind) + "): " + abort->text);
-    // Safe hold: zero velocity with damping, gravity compensated, for safe_hold_duration.
+    // Safe hold: zero velocity with damping, gravity compensated, for safe_hold_duration; the first
+    // command at once, the others on the next deadlines.
     const auto hold_cycles = static_cast<std::int64_t>(std::ceil(options_.safe_hold_duration / period));
-    const std::int64_t start = std::max(k + 1, (clock_->nowNs() - origin) / period_ns + 1);
+    const std::int64_t start = std::max(k, (clock_->nowNs() - origin) / period_ns);
     for (std::int64_t i = 0; i < std::max<std::int64_t>(1, hold_cycles); ++i) {
-      clock_->sleepUntilNs(origin + (start + i) * period_ns);
+      if (i > 0) clock_->sleepUntilNs(origin + (start + i) * period_ns);
       try {
         if (controller_.readState(state) && state.sequence != last_state_sequence) {
           last_state_sequence = state.sequence;

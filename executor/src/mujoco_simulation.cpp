@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <unistd.h>
@@ -60,7 +61,17 @@ std::string mujocoReadyUrdf(std::string xml, const std::string& path) {
   return xml;
 }
 
+/// MuJoCo's own warnings ("XML contains a 'NaN'", unstable simulation) go to stderr as marmot
+/// warnings, not to stdout (where marmot commands print their JSON) and MUJOCO_LOG.TXT.
+extern "C" void warnOnStderr(const char* message) { std::fprintf(stderr, "marmot: warning: MuJoCo: %s\n", message); }
+
+void routeMujocoWarnings() {
+  static std::once_flag once;
+  std::call_once(once, [] { mju_user_warning = warnOnStderr; });
+}
+
 mjModel* loadFromString(const std::string& xml, const std::string& what) {
+  routeMujocoWarnings();
   constexpr const char* kName = "model.xml";
   auto vfs = std::make_unique<mjVFS>();  // large: not on the stack
   mj_defaultVFS(vfs.get());
@@ -281,6 +292,8 @@ Eigen::Vector3d MujocoSimulation::bodyPosition(const std::string& link) const {
   mj_kinematics(impl_->m, impl_->d);
   return {impl_->d->xpos[3 * id], impl_->d->xpos[3 * id + 1], impl_->d->xpos[3 * id + 2]};
 }
+
+bool MujocoSimulation::hasBody(const std::string& link) const { return mj_name2id(impl_->m, mjOBJ_BODY, link.c_str()) >= 0; }
 
 int MujocoSimulation::equalityCount() const { return impl_->m->neq; }
 

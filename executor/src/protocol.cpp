@@ -56,7 +56,7 @@ void finish(std::vector<std::uint8_t>& out) {
 
 std::size_t bodyBytes(MessageType type, std::size_t joints) {
   switch (type) {
-    case MessageType::Command: return joints * kCommandJointBytes;
+    case MessageType::Command: return kCommandExtraBytes + joints * kCommandJointBytes;
     case MessageType::State: return kStateExtraBytes + joints * kStateJointBytes;
     case MessageType::Heartbeat: return 0;
   }
@@ -78,6 +78,7 @@ const char* toString(DecodeError e) {
     case DecodeError::TooManyJoints: return "too many joints";
     case DecodeError::NonFinite: return "non-finite value";
     case DecodeError::BadMode: return "bad control mode";
+    case DecodeError::NoSession: return "no session";
   }
   return "?";
 }
@@ -95,13 +96,15 @@ std::string RejectCounters::text() const {
   return out.empty() ? "none" : out;
 }
 
-std::vector<std::uint8_t> encodeCommand(const CommandFrame& command, std::uint64_t timestamp_ns) {
+std::vector<std::uint8_t> encodeCommand(const CommandFrame& command, std::uint32_t session,
+                                        std::uint64_t timestamp_ns) {
   std::vector<std::uint8_t> out;
   const std::size_t n = command.joints.size();
-  out.reserve(kHeaderBytes + n * kCommandJointBytes + kCrcBytes);
+  out.reserve(kHeaderBytes + bodyBytes(MessageType::Command, n) + kCrcBytes);
   Writer w{out};
   writeHeader(w, MessageType::Command, command.sequence, 0, timestamp_ns, static_cast<std::uint16_t>(n),
               static_cast<std::uint32_t>(bodyBytes(MessageType::Command, n)));
+  w.u32(session);
   for (const JointCommand& c : command.joints) {
     w.u8(c.mode);
     w.f64(c.position);
@@ -121,6 +124,7 @@ std::vector<std::uint8_t> encodeState(const Header& header, const StateMessage& 
   Writer w{out};
   writeHeader(w, MessageType::State, header.sequence, header.flags, header.timestamp_ns,
               static_cast<std::uint16_t>(n), static_cast<std::uint32_t>(bodyBytes(MessageType::State, n)));
+  w.u32(state.session);
   w.u32(state.last_command_sequence);
   w.u32(state.commands_received);
   w.u32(state.commands_lost);
@@ -167,12 +171,15 @@ DecodeError decodeHeader(std::span<const std::uint8_t> packet, Header& header) {
   return DecodeError::None;
 }
 
-DecodeError decodeCommand(std::span<const std::uint8_t> packet, int expected_joints, Header& header, CommandFrame& out) {
+DecodeError decodeCommand(std::span<const std::uint8_t> packet, int expected_joints, Header& header, CommandFrame& out,
+                          std::uint32_t& session) {
   Header h;
   if (const DecodeError e = decodeHeader(packet, h); e != DecodeError::None) return e;
   if (h.type != MessageType::Command) return DecodeError::UnknownType;
   if (h.joint_count != expected_joints) return DecodeError::WrongJointCount;
   Reader r{packet.data() + kHeaderBytes};
+  const std::uint32_t s = r.u32();
+  if (s == 0) return DecodeError::NoSession;
   CommandFrame c;
   c.sequence = h.sequence;
   c.time = h.timestamp_ns * 1e-9;
@@ -191,6 +198,7 @@ DecodeError decodeCommand(std::span<const std::uint8_t> packet, int expected_joi
   }
   header = h;
   out = std::move(c);
+  session = s;
   return DecodeError::None;
 }
 
@@ -201,6 +209,7 @@ DecodeError decodeState(std::span<const std::uint8_t> packet, int expected_joint
   if (h.joint_count != expected_joints) return DecodeError::WrongJointCount;
   Reader r{packet.data() + kHeaderBytes};
   StateMessage s;
+  s.session = r.u32();
   s.last_command_sequence = r.u32();
   s.commands_received = r.u32();
   s.commands_lost = r.u32();
@@ -217,6 +226,33 @@ DecodeError decodeState(std::span<const std::uint8_t> packet, int expected_joint
   header = h;
   out = std::move(s);
   return DecodeError::None;
+}
+
+std::string rejectionText(std::span<const std::uint8_t> packet, DecodeError error, int expected_joints,
+                          const std::vector<std::string>& joint_names) {
+  const std::string reason = toString(error);
+  if (error == DecodeError::WrongVersion && packet.size() >= 6) {
+    Reader r{packet.data() + 4};
+    return "protocol version " + std::to_string(r.u16()) + " (this end speaks " + std::to_string(kVersion) + ")";
+  }
+  Header h;
+  if (decodeHeader(packet, h) != DecodeError::None) return reason;
+  const char* what = h.type == MessageType::Command ? "a command" : h.type == MessageType::State ? "a state" : "a heartbeat";
+  if (error == DecodeError::WrongJointCount)
+    return std::string(what) + " for " + std::to_string(h.joint_count) + " joints (expected " +
+           std::to_string(expected_joints) + ")";
+  if (error == DecodeError::NonFinite && h.type == MessageType::State) {
+    Reader r{packet.data() + kHeaderBytes + kStateExtraBytes};
+    static constexpr const char* kField[] = {"position", "velocity", "effort"};
+    for (int j = 0; j < h.joint_count; ++j)
+      for (int f = 0; f < 3; ++f)
+        if (const double x = r.f64(); !std::isfinite(x)) {
+          const std::string joint = j < static_cast<int>(joint_names.size()) ? "'" + joint_names[j] + "'"
+                                                                              : std::to_string(j);
+          return "a state whose joint " + joint + " " + kField[f] + " is " + std::to_string(x);
+        }
+  }
+  return std::string(what) + ": " + reason;
 }
 
 }  // namespace marmot::executor::protocol

@@ -26,6 +26,8 @@ const char* toString(AbortReason::Kind kind) {
     case AbortReason::Kind::Requested: return "abort requested";
     case AbortReason::Kind::Interrupted: return "interrupted";
     case AbortReason::Kind::ControllerError: return "controller error";
+    case AbortReason::Kind::RobotHolding: return "robot holding";
+    case AbortReason::Kind::RobotNotFollowing: return "robot not following";
   }
   return "?";
 }
@@ -105,6 +107,31 @@ std::optional<AbortReason> SafetyMonitor::checkTracking(const Eigen::VectorXd& c
                          fmt("%.4f exceeds the limit %.4f (commanded %.4f", worst_error,
                              limits_.max_tracking_error, commanded_q[worst]) +
                          fmt(", measured %.4f)", measured_q[worst])};
+}
+
+std::optional<AbortReason> SafetyMonitor::checkRobotFollows(const StateFrame& state, double since_first_command_s) const {
+  if (state.follows_this_stream) {
+    if (!state.robot_holding) return std::nullopt;
+    return AbortReason{AbortReason::Kind::RobotHolding,
+                       "the robot is holding: it stopped following this stream's commands (its command timeout "
+                       "expired, or it holds for a reason of its own)"};
+  }
+  if (since_first_command_s < 0 || since_first_command_s <= limits_.feedback_timeout) return std::nullopt;
+  char session[16];
+  std::snprintf(session, sizeof session, "%08x", state.robot_session);
+  if (state.robot_holding)
+    return AbortReason{AbortReason::Kind::RobotHolding,
+                       "the robot is holding: it accepted none of this stream's commands " +
+                           fmt("%.1f ms after the first was sent", since_first_command_s * 1e3) +
+                           (state.robot_session ? std::string(" (it last followed session ") + session + ")"
+                                                : std::string(" (it was never commanded)"))};
+  if (state.robot_session == 0)
+    return AbortReason{AbortReason::Kind::RobotNotFollowing,
+                       "the robot does not follow this stream: it accepted none of its commands " +
+                           fmt("%.1f ms after the first was sent, and reports no session", since_first_command_s * 1e3)};
+  return AbortReason{AbortReason::Kind::RobotNotFollowing,
+                     std::string("the robot refuses this stream: it is following another stream's commands (session ") +
+                         session + "); is another 'marmot stream' running?"};
 }
 
 CommandFrame SafetyMonitor::safeHold(const Eigen::VectorXd& effort) const {

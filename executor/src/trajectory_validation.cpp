@@ -179,4 +179,25 @@ void requireValidTrajectory(const JointTrajectory& trajectory, const Model& mode
   if (!v.empty()) throw TrajectoryError(std::move(v));
 }
 
+std::vector<std::string> uncommandedJoints(const Model& model, const std::vector<std::string>& joint_names) {
+  const std::set<std::string> given(joint_names.begin(), joint_names.end());
+  std::vector<std::string> missing;
+  for (int j = 1; j < model.njoints(); ++j)
+    if (model.joints[j].nv == 1 && !given.count(model.joints[j].name)) missing.push_back(model.joints[j].name);
+  return missing;
+}
+
+std::string jointListText(const std::vector<std::string>& names) {
+  std::string out = names.size() == 1 ? "joint " : "joints ";
+  for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", '" : "'") + names[i] + "'";
+  return out;
+}
+
+void requireEveryJointCommanded(const JointTrajectory& trajectory, const Model& model) {
+  const std::vector<std::string> missing = uncommandedJoints(model, trajectory.joint_names);
+  if (!missing.empty())
+    throw TrajectoryError({"no column for " + jointListText(missing) + " of model '" + model.name +
+                           "': every actuated joint must be commanded (an uncommanded joint gets no effort and falls)"});
+}
+
 }  // namespace marmot::executor

@@ -1,9 +1,14 @@
 // The loop on the dry-run backend: timing statistics at 1 kHz on the real clock, ramp-in without a
-// jump, pause/resume, abort through the handle, the log file.
+// jump, pause/resume, abort through the handle, the log file; a stop flag (SIGINT) ends a long sleep.
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <signal.h>
 
+#include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "executor/executor_fixtures.hpp"
 #include "executor/recording_controller.hpp"
@@ -138,6 +143,95 @@ TEST(ExecutorLoop, AbortThroughTheHandleAndTheLogFile) {
   EXPECT_EQ(states, r.states_received);
   EXPECT_TRUE(abort_logged);
   std::filesystem::remove(path);
+}
+
+std::atomic<bool> g_stop{false};
+extern "C" void setStop(int) { g_stop.store(true); }
+
+/// Sets g_stop from another thread after `delay_ms`, then (if `signal_thread`) sends SIGUSR1 to
+/// that thread, as a SIGINT handler would interrupt the sleeping loop.
+std::thread stopLater(int delay_ms, const pthread_t* signal_thread) {
+  return std::thread([delay_ms, signal_thread] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    if (signal_thread) pthread_kill(*signal_thread, SIGUSR1);  // the handler sets g_stop
+    else g_stop.store(true);
+  });
+}
+
+// The audit's case: at --rate 0.001 the loop slept towards a deadline 1000 s ahead and went back to
+// sleep after SIGINT (EINTR). Now a sleep with a stop flag ends on the signal that sets it, and a
+// flag set without a signal to this thread is seen within the 20 ms poll.
+TEST(ExecutorLoop, AStopFlagEndsASleepFarFromItsDeadline) {
+  struct sigaction action {}, previous{};
+  action.sa_handler = setStop;
+  sigemptyset(&action.sa_mask);
+  ASSERT_EQ(sigaction(SIGUSR1, &action, &previous), 0);
+  const pthread_t self = pthread_self();
+  MonotonicClock clock;
+  for (const bool by_signal : {true, false}) {
+    g_stop = false;
+    const std::int64_t start = clock.nowNs();
+    std::thread stopper = stopLater(50, by_signal ? &self : nullptr);
+    const bool reached = clock.sleepUntilNsOrStop(start + 600'000'000'000LL, g_stop);  // 10 minutes ahead
+    const double slept = (clock.nowNs() - start) * 1e-9;
+    stopper.join();
+    std::cout << (by_signal ? "signal" : "flag only") << ": slept " << slept * 1e3 << " ms\n";
+    EXPECT_FALSE(reached);
+    EXPECT_LT(slept, 30.0);  // generous for a loaded machine; the deadline was 600 s away
+    EXPECT_GE(slept, 0.04);
+  }
+  sigaction(SIGUSR1, &previous, nullptr);
+  // Without the flag it sleeps to the deadline.
+  g_stop = false;
+  const std::int64_t deadline = clock.nowNs() + 30'000'000;
+  EXPECT_TRUE(clock.sleepUntilNsOrStop(deadline, g_stop));
+  EXPECT_GE(clock.nowNs(), deadline);
+}
+
+// Through the executor: the interrupt flag set by a signal ends a run at the lowest rate (1 Hz)
+// at once, with the safe hold, and the abort says it was interrupted.
+TEST(ExecutorLoop, AnInterruptEndsALowRateRun) {
+  struct sigaction action {}, previous{};
+  action.sa_handler = setStop;
+  sigemptyset(&action.sa_mask);
+  ASSERT_EQ(sigaction(SIGUSR1, &action, &previous), 0);
+  g_stop = false;
+  DryRunController dry(kJoints, Eigen::Vector3d(0.1, -0.2, 0.3));
+  test::RecordingController robot(dry);
+  ExecutorOptions options;
+  options.rate_hz = 1;
+  options.safety.feedback_timeout = 10;
+  options.interrupt = &g_stop;
+  Executor executor(test::planarArm(), robot, options);
+  const pthread_t self = pthread_self();
+  const std::int64_t start = monotonicNowNs();
+  std::thread stopper = stopLater(300, &self);
+  const ExecutorResult r = executor.run(test::restToRest(kJoints, Eigen::Vector3d(0.1, -0.2, 0.3),
+                                                         Eigen::Vector3d(0.6, -0.8, 0.9), 600.0, 21));
+  const double took = (monotonicNowNs() - start) * 1e-9;
+  stopper.join();
+  sigaction(SIGUSR1, &previous, nullptr);
+  std::cout << r.abort.text << " after " << took << " s\n";
+  EXPECT_EQ(r.abort.kind, AbortReason::Kind::Interrupted);
+  EXPECT_LT(took, 30.0);  // a 600 s trajectory
+  ASSERT_FALSE(robot.commands.empty());
+  EXPECT_EQ(robot.commands.back().joints[0].stiffness, 0.0) << "the safe hold was sent";
+}
+
+TEST(ExecutorLoop, RatesOutsideTheSaneRangeAreRefusedByName) {
+  DryRunController robot(kJoints, Eigen::Vector3d(0.1, -0.2, 0.3));
+  for (const double rate : {0.001, 0.0, -5.0, 2e5, double(INFINITY), double(NAN)}) {
+    ExecutorOptions options;
+    options.rate_hz = rate;
+    Executor executor(test::planarArm(), robot, options);
+    try {
+      executor.run(move());
+      ADD_FAILURE() << "rate " << rate << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("rate_hz = "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("[1, 100000] Hz"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

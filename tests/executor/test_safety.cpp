@@ -9,6 +9,7 @@
 #include "executor/recording_controller.hpp"
 #include "marmot/executor/dry_run_controller.hpp"
 #include "marmot/executor/executor.hpp"
+#include "marmot/executor/trajectory_validation.hpp"
 
 namespace marmot::executor {
 namespace {
@@ -142,6 +143,76 @@ TEST(ExecutorSafety, BadOptionsAndUnknownControllerJointsAreRefused) {
     EXPECT_NE(std::string(e.what()).find("rate must be"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("feedback timeout"), std::string::npos);
   }
+  // Each bad value is named with its field.
+  ExecutorOptions many;
+  many.stiffness = NAN;
+  many.final_hold = -1;
+  many.slowdown = INFINITY;
+  many.safety.max_tracking_error = -1;
+  many.safety.max_consecutive_missed = -1;
+  Executor e3(test::planarArm(), ok, many);
+  try {
+    e3.run(move());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string text = e.what();
+    for (const char* named : {"stiffness = nan", "final_hold = -1", "slowdown = inf", "safety.max_tracking_error = -1",
+                              "safety.max_consecutive_missed = -1"})
+      EXPECT_NE(text.find(named), std::string::npos) << named << " in: " << text;
+  }
+}
+
+// A controller that leaves an actuated joint of the model without commands is refused (the joint
+// would fall), naming the joints.
+TEST(ExecutorSafety, AControllerThatLeavesJointsUncommandedIsRefused) {
+  DryRunController robot({"shoulder"}, Eigen::VectorXd::Zero(1));
+  JointTrajectory t = test::constantPose({"shoulder"}, Eigen::VectorXd::Constant(1, 0.1), 1.0);
+  Executor executor(test::planarArm(), robot, {});
+  try {
+    executor.run(t);
+    FAIL() << "a partial controller was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("joints 'elbow', 'wrist' of model 'planar_arm' not commanded"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_EQ(uncommandedJoints(test::planarArm(), {"wrist"}), (std::vector<std::string>{"shoulder", "elbow"}));
+  try {
+    requireEveryJointCommanded(t, test::planarArm());
+    FAIL();
+  } catch (const TrajectoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("no column for joints 'elbow', 'wrist' of model 'planar_arm'"),
+              std::string::npos) << e.what();
+  }
+}
+
+// A robot state that says the robot holds, or follows another stream, aborts (after the grace for
+// the first commands to arrive when it has not followed this stream yet).
+TEST(ExecutorSafety, ARobotThatHoldsOrFollowsAnotherStreamIsAnAbort) {
+  const SafetyMonitor safety(SafetyLimits{}, kJoints, Eigen::Vector3d::Constant(-3), Eigen::Vector3d::Constant(3));
+  StateFrame s;
+  EXPECT_FALSE(safety.checkRobotFollows(s, 1.0));  // an in-process robot
+  s.robot_holding = true;
+  auto a = safety.checkRobotFollows(s, 0.001);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->kind, AbortReason::Kind::RobotHolding);
+  EXPECT_EQ(a->text.rfind("the robot is holding: ", 0), 0u) << a->text;
+  s.follows_this_stream = false;  // not yet: the first commands are on their way
+  EXPECT_FALSE(safety.checkRobotFollows(s, -1));
+  EXPECT_FALSE(safety.checkRobotFollows(s, 0.04));
+  a = safety.checkRobotFollows(s, 0.06);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->kind, AbortReason::Kind::RobotHolding);
+  EXPECT_NE(a->text.find("accepted none of this stream's commands"), std::string::npos) << a->text;
+  s.robot_holding = false;  // takes none of the commands, follows nobody
+  a = safety.checkRobotFollows(s, 0.06);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->kind, AbortReason::Kind::RobotNotFollowing);
+  EXPECT_NE(a->text.find("does not follow this stream"), std::string::npos) << a->text;
+  s.robot_session = 0xabc;
+  a = safety.checkRobotFollows(s, 0.06);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->kind, AbortReason::Kind::RobotNotFollowing);
+  EXPECT_NE(a->text.find("following another stream's commands (session 00000abc)"), std::string::npos) << a->text;
 }
 
 }  // namespace

@@ -41,9 +41,12 @@ enum class Feedforward {
 };
 const char* toString(Feedforward f);
 
+/// The rates a loop accepts (the executor's and robot-sim's), Hz.
+inline constexpr double kMinRateHz = 1.0, kMaxRateHz = 100000.0;
+
 struct ExecutorOptions {
-  double rate_hz = 1000.0;
-  double slowdown = 1.0;
+  double rate_hz = 1000.0;  ///< [kMinRateHz, kMaxRateHz]
+  double slowdown = 1.0;    ///< [0.001, 1000]
   /// Joint impedance sent with every command (N m / rad, N m s / rad). A value is the same for
   /// every joint; per-joint values (controller order) override it when not empty. Unset: derived
   /// from the model per joint (default_gains.hpp: stiffness from the effort limit, damping from the
@@ -64,7 +67,8 @@ struct ExecutorOptions {
   /// Called about every progress_interval seconds of loop time from the loop thread (keep it short).
   std::function<void(const struct ExecutorProgress&)> on_progress;
   double progress_interval = 0.1;
-  /// Checked every cycle (e.g. set by a SIGINT handler): stops in a controlled way.
+  /// Checked every cycle (e.g. set by a SIGINT handler): stops in a controlled way (the safe hold).
+  /// A signal that sets it ends the sleep between cycles at once (LoopClock::sleepUntilNsOrStop).
   const std::atomic<bool>* interrupt = nullptr;
 };
 
@@ -114,8 +118,13 @@ class Executor {
   ControlHandle& handle() { return handle_; }
 
   /// Runs one trajectory to its end or to an abort. Throws TrajectoryError (every violation) if the
-  /// trajectory is refused, std::invalid_argument for bad options or a trajectory that does not
-  /// name every joint of the controller, std::runtime_error if no first state arrives.
+  /// trajectory is refused, std::invalid_argument for bad options (each named with its value), a
+  /// trajectory that does not name every joint of the controller or a controller that leaves an
+  /// actuated joint of the model uncommanded, std::runtime_error if no first state arrives (saying
+  /// what the controller rejected meanwhile) or the robot stays busy with another stream.
+  /// A network robot must follow the stream: one that reports holding, or keeps following
+  /// another stream past feedback_timeout after the first command, aborts the run (RobotHolding,
+  /// RobotNotFollowing); it never completes.
   ExecutorResult run(const JointTrajectory& trajectory);
 
   /// The stiffness and damping run() sends for this trajectory (controller order): the options'

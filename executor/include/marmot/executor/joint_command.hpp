@@ -45,6 +45,11 @@ struct StateFrame {
   std::uint64_t sequence = 0;  ///< increases with every new measurement
   double robot_time = 0.0;     ///< the robot's own clock, s
   Eigen::VectorXd q, v, effort;
+  // What the robot says it does with the commands (a network backend; a robot in process always
+  // follows the executor's):
+  bool robot_holding = false;       ///< it holds on its own (command timeout, or never commanded)
+  bool follows_this_stream = true;  ///< its newest applied command is one of this executor's (session)
+  std::uint32_t robot_session = 0;  ///< the session of its newest applied command (0: none; network)
 };
 
 }  // namespace marmot::executor

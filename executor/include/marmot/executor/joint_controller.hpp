@@ -44,6 +44,11 @@ class JointController {
   /// out of its hold.
   virtual void keepAlive() {}
   virtual LinkStatistics linkStatistics() const { return {}; }
+  /// Why valid states may not be arriving, in words: for a network backend, the packets it rejected
+  /// since the last valid state and what was wrong with the last one ("12 packets rejected since
+  /// the last valid state, the last: a state for 4 joints (expected 3)"). Empty when it knows of
+  /// nothing wrong.
+  virtual std::string feedbackProblem() const { return {}; }
   /// One line naming the backend, e.g. "MuJoCo in process (planar_arm.urdf)".
   virtual std::string describe() const = 0;
 };

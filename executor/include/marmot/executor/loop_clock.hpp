@@ -4,6 +4,7 @@
 // later deadline. SimulatedClock never sleeps: it jumps to each deadline, for simulations run
 // faster than real time (tests, batch runs on the in-process MuJoCo backend).
 
+#include <atomic>
 #include <cstdint>
 
 namespace marmot::executor {
@@ -15,13 +16,25 @@ class LoopClock {
   virtual std::int64_t nowNs() = 0;
   /// Returns once nowNs() >= deadline_ns (immediately if already past).
   virtual void sleepUntilNs(std::int64_t deadline_ns) = 0;
+  /// As sleepUntilNs, but returns false, possibly before the deadline, once `stop` is true (a flag
+  /// set by a signal handler or another thread); true when the deadline was reached with `stop`
+  /// still false. This default checks `stop` before and after sleepUntilNs.
+  virtual bool sleepUntilNsOrStop(std::int64_t deadline_ns, const std::atomic<bool>& stop);
   virtual bool realTime() const = 0;
 };
 
 class MonotonicClock final : public LoopClock {
  public:
+  /// How often sleepUntilNsOrStop looks at its flag when no signal interrupts the sleep (a flag
+  /// set by another thread, or a signal delivered to another thread).
+  static constexpr std::int64_t kStopPollNs = 20'000'000;
+
   std::int64_t nowNs() override;
+  /// A signal interrupting the sleep resumes it towards the same absolute deadline.
   void sleepUntilNs(std::int64_t deadline_ns) override;
+  /// Sleeps in slices of at most kStopPollNs and looks at `stop` after each slice and after every
+  /// signal that interrupts the sleep (EINTR): a SIGINT handler that sets the flag ends it at once.
+  bool sleepUntilNsOrStop(std::int64_t deadline_ns, const std::atomic<bool>& stop) override;
   bool realTime() const override { return true; }
 };
 

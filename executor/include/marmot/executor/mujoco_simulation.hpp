@@ -15,6 +15,7 @@
 // the planar arm, 2e-3 kg m^2, at D = 10 and a 0.5 ms step).
 // weld_link latches a link to the world where it is at the initial configuration (a stance foot):
 // an <equality><weld/></equality> added after mj_saveLastXML, with a stiff solref.
+// MuJoCo's warnings are printed on stderr ("marmot: warning: MuJoCo: ..."), never on stdout.
 
 #include <Eigen/Core>
 #include <memory>
@@ -71,8 +72,10 @@ class MujocoSimulation {
   /// A hold command: position `q_hold` with `stiffness` and `damping`, gravity and bias forces
   /// compensated with MuJoCo's own model (qfrc_bias).
   std::vector<JointCommand> holdCommand(const Eigen::VectorXd& q_hold, double stiffness, double damping);
-  /// World position of a body (URDF link) origin.
+  /// World position of a body (URDF link) origin; throws std::invalid_argument for an unknown one.
   Eigen::Vector3d bodyPosition(const std::string& link) const;
+  /// Whether MuJoCo has a body of this name (a URDF link; not a link merged away).
+  bool hasBody(const std::string& link) const;
   /// Number of MuJoCo equality constraints (1 with a weld).
   int equalityCount() const;
 

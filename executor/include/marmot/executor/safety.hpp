@@ -28,7 +28,9 @@ struct SafetyLimits {
 /// Why a run was aborted; `text` is a full sentence for a user.
 struct AbortReason {
   enum class Kind { None, TrackingError, FeedbackLost, MissedDeadlines, NonFiniteCommand, JointLimit,
-                    NonFiniteState, Requested, Interrupted, ControllerError };
+                    NonFiniteState, Requested, Interrupted, ControllerError,
+                    RobotHolding,  ///< the robot says it holds instead of following the stream
+                    RobotNotFollowing };  ///< it follows another stream, or takes none of this one's commands
   Kind kind = Kind::None;
   std::string text;
 };
@@ -47,6 +49,11 @@ class SafetyMonitor {
   std::optional<AbortReason> checkCommand(const CommandFrame& command) const;  // finite, limits
   std::optional<AbortReason> checkTracking(const Eigen::VectorXd& commanded_q,
                                            const Eigen::VectorXd& measured_q) const;
+  /// Whether the robot follows this stream, as its state says (StateFrame::robot_holding,
+  /// follows_this_stream). Holding once it has followed: abort at once. Not yet following: allowed
+  /// for feedback_timeout after the first command was sent (`since_first_command_s`; negative: no
+  /// command sent yet), then abort, holding or busy with another stream.
+  std::optional<AbortReason> checkRobotFollows(const StateFrame& state, double since_first_command_s) const;
 
   /// The safe hold: zero velocity with damping, no stiffness, the given effort (gravity
   /// compensation when the executor can compute it, zero otherwise).

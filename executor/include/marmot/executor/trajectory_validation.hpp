@@ -37,4 +37,13 @@ std::vector<std::string> trajectoryViolations(const JointTrajectory& trajectory,
 void requireValidTrajectory(const JointTrajectory& trajectory, const Model& model,
                             double tolerance = 1e-9);
 
+/// The actuated (1-DoF: revolute, prismatic) joints of `model` that `joint_names` leaves out, in
+/// model order. A joint nobody commands gets no effort and falls.
+std::vector<std::string> uncommandedJoints(const Model& model, const std::vector<std::string>& joint_names);
+/// "joints 'elbow', 'wrist'" or "joint 'elbow'".
+std::string jointListText(const std::vector<std::string>& names);
+/// Throws TrajectoryError naming the missing joints when the trajectory does not command every
+/// actuated joint of the model (what the executor also refuses).
+void requireEveryJointCommanded(const JointTrajectory& trajectory, const Model& model);
+
 }  // namespace marmot::executor
