@@ -5,18 +5,17 @@ if(NOT TARGET marmot)
 endif()
 find_package(nlohmann_json 3 REQUIRED)
 
-marmot_add_test(test_cli_model
-  SOURCES test_cli_model_info.cpp test_cli_model_eval.cpp test_cli_errors.cpp cli_runner.cpp
-  LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(test_cli_model PRIVATE
-  MARMOT_CLI="$<TARGET_FILE:marmot>"
-  MARMOT_CLI_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/apps/examples")
-add_dependencies(test_cli_model marmot)
+# A test of the built binary: MARMOT_CLI names it, MARMOT_CLI_EXAMPLES_DIR the example robots.
+function(marmot_add_cli_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  marmot_add_test(${name} SOURCES ${ARG_SOURCES} cli_runner.cpp LIBS ${ARG_LIBS} nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE
+    MARMOT_CLI="$<TARGET_FILE:marmot>"
+    MARMOT_CLI_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/apps/examples")
+  add_dependencies(${name} marmot)
+endfunction()
 
-marmot_add_test(test_cli_solve
-  SOURCES test_cli_solve.cpp cli_runner.cpp
-  LIBS marmot::problems nlohmann_json::nlohmann_json)
-target_compile_definitions(test_cli_solve PRIVATE
-  MARMOT_CLI="$<TARGET_FILE:marmot>"
-  MARMOT_CLI_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/apps/examples")
-add_dependencies(test_cli_solve marmot)
+marmot_add_cli_test(test_cli_model SOURCES test_cli_model_info.cpp test_cli_model_eval.cpp test_cli_errors.cpp)
+marmot_add_cli_test(test_cli_solve SOURCES test_cli_solve.cpp LIBS marmot::problems)
+# `marmot report` on trajectory files made in-process: exit codes, refusals naming file and column.
+marmot_add_cli_test(test_cli_report SOURCES test_cli_report.cpp LIBS marmot::problems)

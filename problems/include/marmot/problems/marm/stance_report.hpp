@@ -5,7 +5,11 @@
 // gravity), the free-flyer balance residual, SIROM axial/radial force, axial torque and bending
 // moment maxima at each stance interface, the smallest self-collision distance, the largest base
 // tilt, the swing TCP errors at the start and goal sockets, the swing clearance, each joint's
-// range of motion (group "range of q", with the joint limits).
+// lowest and highest q against its URDF position limits and the free-flyer quaternion's norm
+// (group "range of q"), and, when the trajectory has v, each joint's largest |v| against its URDF
+// velocity limit (group "joint speed"). Columns are matched by name against the model (q.<q_names>,
+// tau.<v_names>, v.<v_names>, f_<frame>.fx..mz), in any order. A non-finite value makes its figure
+// NaN, which fails its limit, at the first node that has one.
 
 #include <cmath>
 #include <memory>
@@ -40,7 +44,9 @@ StanceReportSpec limb2SwingReport(std::shared_ptr<const Model> model,
                                   const Vec3<double>& goal_socket, double collision_margin, double max_tilt,
                                   double clearance);
 
-/// Throws std::out_of_range when the trajectory lacks q, tau or a stance wrench.
+/// Throws problems::ReportInputError naming the variable or column when the trajectory lacks q,
+/// tau or a stance wrench, or one of their columns, has a column the model does not know, or has
+/// them on the wrong number of nodes.
 std::vector<problems::ReportRow> stanceReport(const StanceReportSpec& spec, const ocp::Solution& trajectory);
 
 }  // namespace marmot::marm
