@@ -184,6 +184,12 @@ OracleUrdf makeOracleUrdf(const std::string& urdf_xml, bool floating_base) {
   if (visuals + collisions > 0)
     out.fixes.push_back("removed " + std::to_string(visuals) + " <visual> and " + std::to_string(collisions) +
                         " <collision> elements");
+  // Joint damping and friction: passive forces, disabled in the oracle and left out by marmot's
+  // rigid-body algorithms (which warn about them).
+  int dynamics = 0;
+  for (TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint"))
+    dynamics += removeChildren(j, "dynamics");
+  if (dynamics > 0) out.fixes.push_back("removed " + std::to_string(dynamics) + " joint <dynamics> elements");
   if (roots.size() != 1)
     throw std::runtime_error("makeOracleUrdf: expected one root link, found " + std::to_string(roots.size()));
 

@@ -36,7 +36,8 @@ inline constexpr const char* kOracleRootJoint = "root_joint";
 inline constexpr const char* kOracleWorldLink = "world";
 
 /// Returns a copy of `urdf_xml` that both marmot and MuJoCo load with identical dynamics:
-///  - every <visual> and <collision> is removed (MuJoCo would open meshes; geometry plays no part);
+///  - every <visual> and <collision> is removed (MuJoCo would open meshes; geometry plays no part),
+///    and every joint <dynamics> (damping, friction: passive forces, which neither side computes here);
 ///  - a moving link (child of a non-fixed joint) without mass gets mass 1e-6 kg and inertia 1e-9 kg m^2;
 ///  - an inertia breaking the triangle inequality gets the smallest δ added to its diagonal
 ///    (δ = C - A - B of its principal moments, plus 1e-10 C so that MuJoCo's check passes);
