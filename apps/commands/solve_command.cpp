@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -158,6 +159,23 @@ void runSolve(const SolveRequest& req) {
                          (result.message.empty() ? "" : ": " + result.message));
 }
 
+/// "--nodes 0: '0' is not a whole number >= 1" (CLI::PositiveNumber printed a 395-character range).
+CLI::Validator wholeNumberAtLeastOne() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        int value = 0;
+        const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+        const bool ok = error == std::errc() && end == text.data() + text.size() && value >= 1;
+        return ok ? std::string() : "'" + text + "' is not a whole number >= 1";
+      },
+      "INT>=1");
+}
+
+CLI::Validator notEmpty() {
+  return CLI::Validator([](std::string& text) { return text.empty() ? std::string("an empty file name") : std::string(); },
+                        "FILE");
+}
+
 }  // namespace
 
 void addSolveCommand(CLI::App& app) {
@@ -169,9 +187,10 @@ void addSolveCommand(CLI::App& app) {
                     "rk4, euler, semi-implicit-euler, cvodes, cvodes-adams, arkode (default: the problem's; "
                     "quasi-static problems take none)");
   solve->add_option("--nodes", req->nodes, "Number of intervals N (default: the problem's)")
-      ->check(CLI::PositiveNumber);
+      ->check(wholeNumberAtLeastOne());
   solve->add_option("--out", req->out,
-                    "Write the trajectory: FILE (CSV) and FILE.json (docs/formats.md); FILE.urdf for a robot problem");
+                    "Write the trajectory: FILE (CSV) and FILE.json (docs/formats.md); FILE.urdf for a robot problem")
+      ->check(notEmpty());
   solve->add_flag("--json", req->json, "Print one JSON object instead of text");
   solve->add_flag("--verbose", req->verbose, "One log line per solver iteration (stderr with --json)");
   solve->add_option("--max-iterations", req->max_iterations, "Iteration limit (default: the solver's)")
@@ -179,7 +198,7 @@ void addSolveCommand(CLI::App& app) {
   solve->add_option("--threads", req->threads,
                     "Threads evaluating the problem's terms (default 1; the values, and Ipopt's and NLopt's "
                     "iterates, do not depend on it; Ceres' parallel sums round differently)")
-      ->check(CLI::PositiveNumber)
+      ->check(wholeNumberAtLeastOne())
       ->capture_default_str();
   solve->footer(
       "Exit code: 0 converged, 3 solved but not usable (infeasible, iteration limit...; the report is\n"

@@ -210,7 +210,11 @@ TEST(CliSolveErrors, IntegratorTheProblemCannotUse) {
 }
 TEST(CliSolveErrors, BadNodes) {
   for (const char* bad : {"0", "-5", "abc", "2.5"})
-    expectOneLineError(runMarmot({"solve", "double-integrator", "--nodes", bad}), kUsage, {"--nodes"});
+    expectOneLineError(runMarmot({"solve", "double-integrator", "--nodes", bad}), kUsage,
+                       {"--nodes", "is not a whole number >= 1"});
+}
+TEST(CliSolveErrors, EmptyOutIsRefusedNotIgnored) {
+  expectOneLineError(runMarmot({"solve", "double-integrator", "--out", ""}), kUsage, {"--out", "empty file name"});
 }
 TEST(CliSolveErrors, TooFewNodesForTheProblem) {
   REQUIRE_A_SOLVER(solver);
