@@ -22,6 +22,12 @@ void pin(const Variable& var, int node, const VecX<double>& value, Transcription
   b.lower = b.upper = value;
 }
 
+/// The linear coordinates of a block's value clamped into its bounds.
+void clampIntoBounds(const Transcription::Block& b, VecX<double>& value) {
+  for (int c = 0; c < b.nx; ++c)
+    if (b.linear[c] >= 0) value[c] = std::clamp(value[c], b.lower[c], b.upper[c]);
+}
+
 }  // namespace
 
 Transcription::Transcription(const Problem& problem) : problem_(problem) {
@@ -98,8 +104,7 @@ Transcription::Point Transcription::initialPoint() const {
     const auto& nodes = problem_.variableNodes(b.variable);
     const std::size_t pos = std::find(nodes.begin(), nodes.end(), b.node) - nodes.begin();
     x[i] = problem_.variableData(VariableRef{b.variable, 0, -1}).guess[pos];
-    for (int c = 0; c < b.nx; ++c)
-      if (b.linear[c] >= 0) x[i][c] = std::clamp(x[i][c], b.lower[c], b.upper[c]);
+    clampIntoBounds(b, x[i]);
   }
   return x;
 }
@@ -124,8 +129,7 @@ Transcription::Point Transcription::pointFrom(const Solution& s) const {
     }
     // Into the bounds, as initialPoint: a state fixed since that solution (a new initial state,
     // receding-horizon style) starts at its new value.
-    for (int c = 0; c < b.nx; ++c)
-      if (b.linear[c] >= 0) x[i][c] = std::clamp(x[i][c], b.lower[c], b.upper[c]);
+    clampIntoBounds(b, x[i]);
   }
   return x;
 }
