@@ -48,6 +48,14 @@ int reportError(const std::string& what, int exit_code) {
   return exit_code;
 }
 
+/// The exit code, unless what the command printed was lost (a full disk, a closed pipe): output
+/// that never arrived must not exit 0.
+int checkedExit(int exit_code) {
+  std::cout.flush();
+  if (std::cout.fail()) return reportError(marmot::cli::kLostStdout, marmot::cli::kExitFailure);
+  return exit_code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,11 +91,11 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     return reportError(e.what(), kExitUsage);
   } catch (const NotSolvedError& e) {
-    return reportError(e.what(), kExitNotSolved);
+    return checkedExit(reportError(e.what(), kExitNotSolved));
   } catch (const std::exception& e) {
     return reportError(e.what(), kExitFailure);
   } catch (...) {
     return reportError("unexpected error of unknown type", kExitFailure);
   }
-  return 0;
+  return checkedExit(0);
 }

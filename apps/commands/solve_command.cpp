@@ -37,16 +37,8 @@ std::string number(double v) {
 /// but a regular file. Checked before the solve, which can take minutes, so that a bad name fails
 /// at once (exit 1, as a failed write) and cannot leave half of the output written.
 void checkOutputTarget(const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw std::runtime_error("cannot write '" + path + "': its directory '" + dir.string() + "' is missing (" +
-                             std::strerror(ENOENT) + ")");
-  const fs::file_status st = fs::status(target, ec);
-  if (!ec && fs::exists(st) && !fs::is_regular_file(st))
-    throw std::runtime_error("cannot write '" + path + "': it exists and is not a regular file (a directory, FIFO or device)");
+  if (const std::optional<std::string> problem = outputTargetProblem(path))
+    throw std::runtime_error("cannot write '" + path + "': " + *problem);
 }
 
 void runSolve(const SolveRequest& req) {

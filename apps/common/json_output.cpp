@@ -4,6 +4,8 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "common/usage_error.hpp"
+
 namespace marmot::cli {
 namespace {
 
@@ -84,7 +86,7 @@ std::string formatJson(const json& document) {
 
 void printJson(const json& document) {
   std::cout << formatJson(document) << "\n" << std::flush;
-  if (!std::cout) throw std::runtime_error("could not write the result to stdout");
+  if (!std::cout) throw std::runtime_error(kLostStdout);
 }
 
 }  // namespace marmot::cli

@@ -9,6 +9,8 @@ namespace marmot::cli {
 
 inline constexpr int kExitFailure = 1;  ///< the model or the computation failed
 inline constexpr int kExitUsage = 2;    ///< the command line is wrong
+/// What a command whose output was lost (a full disk, a closed pipe) says, with kExitFailure.
+inline constexpr const char* kLostStdout = "could not write the output to stdout (a full disk or a closed pipe?)";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -72,7 +72,7 @@ class TreeBuilder {
     Joint universe;
     universe.name = "universe";
     model_.addJoint(universe, Inertia<double>::Zero());
-    model_.addFrame(Frame{"universe", FrameType::Joint, 0, SE3<double>::Identity()});
+    addFrame(Frame{"universe", FrameType::Joint, 0, SE3<double>::Identity()});
 
     const urdf::LinkConstSharedPtr root = urdf.getRoot();
     if (!root) fail("has no root link");
@@ -84,9 +84,9 @@ class TreeBuilder {
       ff.parent = 0;
       ff.bounded = false;
       carrier = model_.addJoint(ff, linkInertia(*root));
-      model_.addFrame(Frame{ff.name, FrameType::Joint, carrier, SE3<double>::Identity()});
+      addFrame(Frame{ff.name, FrameType::Joint, carrier, SE3<double>::Identity()});
     }
-    model_.addFrame(Frame{root->name, FrameType::Body, carrier, SE3<double>::Identity()});
+    addFrame(Frame{root->name, FrameType::Body, carrier, SE3<double>::Identity()});
     body_links_.assign(model_.njoints(), {});
     body_links_[carrier].push_back(root->name);
     walk(*root, carrier, SE3<double>::Identity());
@@ -103,6 +103,28 @@ class TreeBuilder {
  private:
   [[noreturn]] void fail(const std::string& what) const {
     throw UrdfError("URDF " + source_ + ": " + what);
+  }
+
+  /// Refuses a second frame of the same name with the URDF's words: joints and links share the
+  /// model's one frame namespace (URDF keeps them apart), and a link reached twice is a loop that
+  /// urdfdom let through. (Model would say "duplicate frame name" without the file.)
+  void refuseTakenName(const std::string& name, bool body) const {
+    for (std::size_t i = 0; i < model_.frames.size(); ++i) {
+      const Frame& f = model_.frames[i];
+      if (f.name != name) continue;
+      const bool other_body = f.type == FrameType::Body;
+      const std::string what = std::string(body ? "link" : "joint") + " '" + name + "'";
+      if (i == 0) fail(what + " has the name of marmot's world frame");
+      if (options_.floating_base && i == 1) fail(what + " has the name of marmot's floating-base joint");
+      if (body && other_body) fail(what + " is reached twice from the root (a kinematic loop?)");
+      fail(what + " has the name of a " + (other_body ? "link" : "joint") +
+           ": marmot names frames by link and joint names, which must differ");
+    }
+  }
+
+  void addFrame(const Frame& frame) {
+    refuseTakenName(frame.name, frame.type == FrameType::Body);
+    model_.addFrame(frame);
   }
 
   void warn(const std::string& what) {
@@ -158,8 +180,8 @@ class TreeBuilder {
 
       if (uj->type == urdf::Joint::FIXED) {
         model_.bodies[carrier] = model_.bodies[carrier] + inertia.transformedBy(origin);
-        model_.addFrame(Frame{uj->name, FrameType::FixedJoint, carrier, origin});
-        model_.addFrame(Frame{child->name, FrameType::Body, carrier, origin});
+        addFrame(Frame{uj->name, FrameType::FixedJoint, carrier, origin});
+        addFrame(Frame{child->name, FrameType::Body, carrier, origin});
         body_links_[carrier].push_back(child->name);
         walk(*child, carrier, origin);
         continue;
@@ -212,11 +234,12 @@ class TreeBuilder {
         if (j.damping != 0.0 || j.friction != 0.0) dissipative_ += (dissipative_.empty() ? "'" : ", '") + j.name + "'";
       }
       if (uj->mimic) warn("joint '" + uj->name + "' mimics '" + uj->mimic->joint_name + "': modelled as independent");
+      refuseTakenName(j.name, false);
       const JointIndex index = model_.addJoint(j, inertia);
       body_links_.resize(model_.njoints());
       body_links_[index].push_back(child->name);
-      model_.addFrame(Frame{j.name, FrameType::Joint, index, SE3<double>::Identity()});
-      model_.addFrame(Frame{child->name, FrameType::Body, index, SE3<double>::Identity()});
+      addFrame(Frame{j.name, FrameType::Joint, index, SE3<double>::Identity()});
+      addFrame(Frame{child->name, FrameType::Body, index, SE3<double>::Identity()});
       walk(*child, index, SE3<double>::Identity());
     }
   }

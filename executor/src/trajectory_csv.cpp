@@ -1,6 +1,7 @@
 #include "marmot/executor/trajectory_csv.hpp"
 
 #include <cmath>
+#include <charconv>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -25,6 +26,22 @@ std::vector<std::string> splitFields(const std::string& line) {
     f = b == std::string::npos ? std::string() : f.substr(b, e - b + 1);
   }
   return out;
+}
+
+/// A decimal number as CSV writers print it (an optional sign, digits, a point, an exponent; also
+/// "inf" and "nan", which the validation refuses by name). strtod would also take hexadecimal
+/// ("0x1p3") and the locale's decimal separator.
+std::optional<double> parseDecimal(const std::string& field) {
+  const char* begin = field.data();
+  const char* end = begin + field.size();
+  if (begin != end && *begin == '+') {  // from_chars refuses a leading '+'; "+-1" stays refused
+    ++begin;
+    if (begin == end || *begin == '-') return std::nullopt;
+  }
+  double x = 0.0;
+  const auto r = std::from_chars(begin, end, x, std::chars_format::general);
+  if (r.ec != std::errc() || r.ptr != end) return std::nullopt;
+  return x;
 }
 
 }  // namespace
@@ -109,10 +126,9 @@ LoadedTrajectory loadTrajectoryCsv(const std::string& path, const Model& model) 
         if (may_be_empty && last && r > 0) return previous;
         fail(path, row_lines[r], c + 1, "empty entry in column '" + header[c] + "'");
       }
-      char* end = nullptr;
-      const double x = std::strtod(f.c_str(), &end);
-      if (*end != '\0') fail(path, row_lines[r], c + 1, "'" + f + "' is not a number (column '" + header[c] + "')");
-      return x;
+      const std::optional<double> x = parseDecimal(f);
+      if (!x) fail(path, row_lines[r], c + 1, "'" + f + "' is not a decimal number (column '" + header[c] + "')");
+      return *x;
     };
     t.times.push_back(value(time_col, false, 0));
     Eigen::VectorXd q(n), v(n), a(n), e(n);

@@ -280,6 +280,10 @@ Sidecar readSidecar(const std::string& path) {
         throw fail(where + " is named '" + col.name + "', expected variable.component = '" + col.variable + "." +
                    col.component + "'");
     }
+    for (std::size_t j = 0; j < s.columns.size(); ++j)
+      if (s.columns[j].name == col.name)
+        throw fail(where + " is named '" + col.name + "' as column " + std::to_string(j + 1) +
+                   " is (a reader would take either's values)");
     s.columns.push_back(std::move(col));
   }
   return s;

@@ -23,9 +23,9 @@ BuiltProblem buildMarmDoubleStanceTile(const ProblemSettings& settings);
 std::vector<ReportRow> reportMarmDoubleStanceTile(const ocp::TrajectoryFile& file);
 
 /// The minimum-time double integrator with the final time bounded above by `max_final_time`
-/// (shared by min-time-double-integrator and min-time-infeasible).
-BuiltProblem buildMinTimeWithLimit(const ProblemSettings& settings, double max_final_time,
-                                          double final_time_guess);
+/// (shared by min-time-double-integrator and min-time-infeasible; `problem` names it in errors).
+BuiltProblem buildMinTimeWithLimit(const std::string& problem, const ProblemSettings& settings, double max_final_time,
+                                   double final_time_guess);
 
 /// Throws std::invalid_argument "problem 'NAME': --nodes must be >= MIN, got N" style messages.
 void checkNodes(const std::string& problem, int nodes, int minimum = 1);

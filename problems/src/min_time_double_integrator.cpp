@@ -7,10 +7,10 @@
 
 namespace marmot::problems::detail {
 
-BuiltProblem buildMinTimeWithLimit(const ProblemSettings& settings, double max_final_time,
-                                          double final_time_guess) {
+BuiltProblem buildMinTimeWithLimit(const std::string& problem, const ProblemSettings& settings, double max_final_time,
+                                   double final_time_guess) {
   const int N = settings.nodes;
-  checkNodes("min-time-double-integrator", N, 2);
+  checkNodes(problem, N, 2);
   auto space = std::make_shared<EuclideanSpace>(EuclideanSpace::secondOrder(1));
   auto ode = makeOde(space, 1, 0, [](const auto& x, const auto& u, const auto&, auto& xdot) {
     xdot[0] = x[1];
@@ -42,7 +42,7 @@ BuiltProblem buildMinTimeWithLimit(const ProblemSettings& settings, double max_f
 }
 
 BuiltProblem buildMinTimeDoubleIntegrator(const ProblemSettings& settings) {
-  BuiltProblem b = buildMinTimeWithLimit(settings, 10.0, 1.5);
+  BuiltProblem b = buildMinTimeWithLimit("min-time-double-integrator", settings, 10.0, 1.5);
   b.reference = Reference{"final_time", 2.0, 1e-2, false, "analytic: bang-bang, T* = 2"};
   return b;
 }

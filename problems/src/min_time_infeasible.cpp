@@ -6,7 +6,7 @@
 namespace marmot::problems::detail {
 
 BuiltProblem buildMinTimeInfeasible(const ProblemSettings& settings) {
-  BuiltProblem b = buildMinTimeWithLimit(settings, 1.5, 1.0);
+  BuiltProblem b = buildMinTimeWithLimit("min-time-infeasible", settings, 1.5, 1.0);
   b.feasible = false;
   return b;
 }

@@ -3,6 +3,12 @@
 // Also: --help and --version work.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <initializer_list>
 
 #include "cli_runner.hpp"
@@ -137,6 +143,23 @@ TEST(CliErrors, ForwardDynamicsOfMasslessLeafFailsNamingTheJoint) {
   EXPECT_EQ(err[0].rfind("marmot: warning: ", 0), 0u) << err[0];
   EXPECT_EQ(err[1].rfind("marmot: ", 0), 0u) << err[1];
   EXPECT_NE(err[1].find("j2"), std::string::npos) << err[1];
+}
+
+// Output that never arrived (a full disk) must not exit 0. A shell does the redirection.
+TEST(CliErrors, LostStdoutIsAFailure) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this machine";
+  const std::string err = (std::filesystem::temp_directory_path() / ("marmot_full_" + std::to_string(::getpid()))).string();
+  // list and model info print JSON, solve prints text
+  for (const std::string command : {std::string("list"), "model info '" + arm() + "'", std::string("solve double-integrator --nodes 5")}) {
+    const int status = std::system((std::string("'") + MARMOT_CLI + "' " + command + " >/dev/full 2>'" + err + "'").c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << command;
+    EXPECT_EQ(WEXITSTATUS(status), kFailure) << command;
+    std::ifstream in(err);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_NE(line.find("marmot: could not write the output to stdout"), std::string::npos) << command << ": " << line;
+  }
+  std::filesystem::remove(err);
 }
 
 TEST(CliHelp, TopLevelHelpListsCommands) {

@@ -4,6 +4,8 @@
 // unusable (exit 3, the report still printed).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -234,6 +236,24 @@ TEST(CliSolveErrors, UnwritableOut) {
   const std::string out = (scratch() / "no_such_dir" / "t.csv").string();
   expectOneLineError(runMarmot({"solve", "double-integrator", "--solver", solver, "--nodes", "10", "--out", out}),
                      kFailure, {out, "No such file or directory"});
+}
+
+// Checked before the solve: a name taken by a directory or a FIFO is refused at once (exit 1, as a
+// failed write), and the FIFO is left as it was.
+TEST(CliSolveErrors, OutTakenByADirectoryOrFifo) {
+  REQUIRE_A_SOLVER(solver);
+  const std::filesystem::path dir = scratch() / "taken_by_a_directory.csv";
+  std::filesystem::create_directories(dir);
+  expectOneLineError(runMarmot({"solve", "double-integrator", "--solver", solver, "--nodes", "10", "--out", dir.string()}),
+                     kFailure, {dir.string(), "it is a directory"});
+  const std::filesystem::path fifo = scratch() / "fifo.csv.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string out = (scratch() / "fifo.csv").string();
+  expectOneLineError(runMarmot({"solve", "double-integrator", "--solver", solver, "--nodes", "10", "--out", out}),
+                     kFailure, {fifo.string(), "not a regular file"});
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(fifo);
 }
 
 }  // namespace

@@ -145,6 +145,28 @@ TEST(BadInput, LowerAboveUpperLimitNamesTheJoint) {
   expectThrowNaming<UrdfError>([&] { buildModelFromUrdfString(urdf); }, {"'hinge'", "lower limit"});
 }
 
+// Joints and links share marmot's frame names (URDF keeps them apart): a clash was
+// "Model::addFrame: duplicate frame name" without the file or what clashed.
+TEST(BadInput, AJointNamedLikeALinkNamesBothAndTheFile) {
+  std::string urdf = oneJointUrdf(kGoodInertial, kGoodLimit);
+  urdf.replace(urdf.find("name=\"hinge\""), 12, "name=\"arm\"");
+  const TempFile file("joint_named_like_link.urdf", urdf);
+  expectThrowNaming<UrdfError>([&] { buildModelFromUrdfFile(file.path()); },
+                               {file.path(), "link 'arm' has the name of a joint"});
+  std::string world = oneJointUrdf(kGoodInertial, kGoodLimit);
+  world.replace(world.find("name=\"base\""), 11, "name=\"universe\"");
+  world.replace(world.find("link=\"base\""), 11, "link=\"universe\"");
+  expectThrowNaming<UrdfError>([&] { buildModelFromUrdfString(world, {}, "w.urdf"); },
+                               {"w.urdf", "link 'universe' has the name of marmot's world frame"});
+  std::string root = oneJointUrdf(kGoodInertial, kGoodLimit);
+  root.replace(root.find("name=\"hinge\""), 12, "name=\"root_joint\"");
+  UrdfOptions floating;
+  floating.floating_base = true;
+  expectThrowNaming<UrdfError>([&] { buildModelFromUrdfString(root, floating, "r.urdf"); },
+                               {"r.urdf", "joint 'root_joint' has the name of marmot's floating-base joint"});
+  EXPECT_NO_THROW(buildModelFromUrdfString(root, {}, "r.urdf"));  // without a floating base it is free
+}
+
 TEST(BadInput, ZeroAxisNamesTheJoint) {
   std::string urdf = oneJointUrdf(kGoodInertial, kGoodLimit);
   urdf.replace(urdf.find("0 0 1"), 5, "0 0 0");

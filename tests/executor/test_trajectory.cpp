@@ -194,13 +194,33 @@ TEST(TrajectoryCsv, ErrorsNameFileLineAndColumn) {
     loadTrajectoryCsv(path, test::planarArm());
     FAIL();
   } catch (const TrajectoryCsvError& e) {
-    EXPECT_NE(std::string(e.what()).find("marmot_exec_bad.csv:3:2: 'abc' is not a number (column 'q.elbow')"),
+    EXPECT_NE(std::string(e.what()).find("marmot_exec_bad.csv:3:2: 'abc' is not a decimal number (column 'q.elbow')"),
               std::string::npos) << e.what();
   }
   const std::string no_v = writeTemp("marmot_exec_nov.csv", "time,q.elbow\n0,0.1\n");
   EXPECT_THROW(loadTrajectoryCsv(no_v, test::planarArm()), TrajectoryCsvError);
   std::filesystem::remove(path);
   std::filesystem::remove(no_v);
+}
+
+// strtod, which the reader used, also read hexadecimal: "0x1p1" was 2 rad.
+TEST(TrajectoryCsv, NumbersAreDecimalOnly) {
+  const std::string good = writeTemp("marmot_exec_signs.csv", "time,q.elbow,v.elbow\n0, +0.25 ,-1e-1\n0.5,2.5E0,0\n");
+  const LoadedTrajectory l = loadTrajectoryCsv(good, test::planarArm());
+  EXPECT_EQ(l.trajectory.q[0][0], 0.25);
+  EXPECT_EQ(l.trajectory.v[0][0], -0.1);
+  EXPECT_EQ(l.trajectory.q[1][0], 2.5);
+  std::filesystem::remove(good);
+  for (const std::string bad : {"0x1p1", "+-1", "++1", "1.0.0", "0x10", "1e"}) {
+    const std::string path = writeTemp("marmot_exec_hex.csv", "time,q.elbow,v.elbow\n0,0,0\n0.5," + bad + ",0\n");
+    try {
+      loadTrajectoryCsv(path, test::planarArm());
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const TrajectoryCsvError& e) {
+      EXPECT_NE(std::string(e.what()).find(":3:2: '" + bad + "' is not a decimal number"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(path);
+  }
 }
 
 }  // namespace

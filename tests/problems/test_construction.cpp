@@ -114,6 +114,16 @@ TEST(ProblemRegistry, BuildsWithEveryIntegratorItAcceptsAndNamesTheOthers) {
   EXPECT_THROW(findProblem("cart-pole").build({10, "leapfrog"}), std::invalid_argument);
   EXPECT_THROW(findProblem("cart-pole").build({-3, "rk4"}), std::invalid_argument);
   EXPECT_THROW(findProblem("min-time-double-integrator").build({1, "rk4"}), std::invalid_argument);
+  // Every problem refuses -1 intervals naming itself (min-time-infeasible named the problem it
+  // is built from).
+  for (const ProblemSpec& spec : problemSpecs()) {
+    try {
+      spec.build({-1, ""});
+      ADD_FAILURE() << spec.name << " built with -1 intervals";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("problem '" + spec.name + "': the number of intervals", 0), 0u) << e.what();
+    }
+  }
   EXPECT_EQ(findProblem("goddard").build({}).problem->N(), findProblem("goddard").default_nodes);
 }
 

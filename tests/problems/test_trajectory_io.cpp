@@ -311,6 +311,17 @@ TEST_F(CorruptTrajectory, SidecarOfAnotherFormat) {
   spit(path + ".json", sidecar.substr(0, at) + "something-else" + sidecar.substr(at + 17));
   expectRefused(path + ".json", 0, 0, "'format'");
 }
+TEST_F(CorruptTrajectory, SidecarNamesTwoColumnsAlike) {
+  std::string edited = sidecar;
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"\"name\": \"x.vel\"", "\"name\": \"x.pos\""},
+                                 {"\"component\": \"vel\"", "\"component\": \"pos\""}}) {
+    const std::size_t at = edited.find(from);
+    ASSERT_NE(at, std::string::npos) << from << " not in the sidecar:\n" << sidecar;
+    edited.replace(at, from.size(), to);
+  }
+  spit(path + ".json", edited);
+  expectRefused(path + ".json", 0, 0, "sidecar column 3 is named 'x.pos' as column 2 is");
+}
 TEST_F(CorruptTrajectory, HeaderRenamedColumn) {
   setField(0, 2, "x.speed");
   expectRefused(path, 1, 3, "'x.speed', the sidecar says 'x.vel'");
