@@ -50,10 +50,7 @@ endif()
 
 # Installed package: find_package(marmot) gives the same marmot:: targets as in-tree. Keep this
 # block last: the config's find_dependency() list is read from every library added above.
-marmot_config_dependencies(MARMOT_CONFIG_DEPENDENCIES)
-install(EXPORT marmotTargets
-  NAMESPACE marmot::
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/marmot)
+marmot_config_dependencies(MARMOT_CONFIG)
 configure_package_config_file(cmake/marmotConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/marmotConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/marmot)

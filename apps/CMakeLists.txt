@@ -26,5 +26,6 @@ target_link_libraries(marmot PRIVATE marmot::dynamics marmot::problems CLI11::CL
 target_link_libraries(marmot PRIVATE marmot::executor)  # stream, robot-sim
 set_target_properties(marmot PROPERTIES OUTPUT_NAME marmot)
 
-install(TARGETS marmot EXPORT marmotTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS marmot EXPORT marmot_cliTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT marmot_cliTargets NAMESPACE marmot:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/marmot)
 install(FILES examples/planar_arm.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/marmot/examples)

@@ -15,9 +15,13 @@ function(marmot_add_library name)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   set_property(GLOBAL APPEND PROPERTY MARMOT_EXPORTED_TARGETS ${target})  # for marmotConfig.cmake
-  install(TARGETS ${target} EXPORT marmotTargets
+  # One export set per library: find_package(marmot COMPONENTS <name>) loads only what it needs.
+  install(TARGETS ${target} EXPORT marmot_${name}Targets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT marmot_${name}Targets
+    NAMESPACE marmot::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/marmot)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()

@@ -60,6 +60,39 @@ if(NOT output STREQUAL expected)
 endif()
 message(STATUS "consumer printed '${output}' as expected")
 
+# find_package(marmot COMPONENTS dynamics) needs only dynamics' packages: configured with every
+# package the other libraries need made unfindable, it still finds, builds and runs main.cpp, and
+# loads no other marmot library.
+set(not_for_dynamics mujoco fcl assimp Qhull NLopt PkgConfig nlohmann_json)  # (Ceres itself finds Threads)
+set(disabled "")
+foreach(package IN LISTS not_for_dynamics)
+  list(APPEND disabled -DCMAKE_DISABLE_FIND_PACKAGE_${package}=ON)
+endforeach()
+run("configure (COMPONENTS dynamics)" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer/project
+    -B ${WORK_DIR}/build_dynamics -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
+    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_PREFIX_PATH=${prefix} -DMARMOT_EXPECTED_PREFIX=${prefix}
+    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DMARMOT_COMPONENTS=dynamics ${disabled})
+string(REGEX MATCH "marmot libraries: [^\n]*" libraries "${output}")
+if(NOT libraries STREQUAL "marmot libraries: marmot::dynamics")
+  message(FATAL_ERROR "consumer test: COMPONENTS dynamics loaded '${libraries}', expected marmot::dynamics alone")
+endif()
+run("build (COMPONENTS dynamics)" ${CMAKE_COMMAND} --build ${WORK_DIR}/build_dynamics)
+run("run (COMPONENTS dynamics)" ${WORK_DIR}/build_dynamics/consumer)
+string(STRIP "${output}" output)
+if(NOT output STREQUAL expected)
+  message(FATAL_ERROR "consumer test: the COMPONENTS dynamics consumer printed '${output}', expected '${expected}'")
+endif()
+message(STATUS "COMPONENTS dynamics: found without ${not_for_dynamics}, printed '${output}'")
+
+# A component that does not exist is named.
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer/project -B ${WORK_DIR}/build_bogus
+    -G "${GENERATOR}" -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
+    -DMARMOT_COMPONENTS=dynamics\;planning
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+if(rc EQUAL 0 OR NOT out MATCHES "marmot has no component 'planning' \\(it has: dynamics, ocp")
+  message(FATAL_ERROR "consumer test: COMPONENTS planning was not refused by name (${rc}):\n${out}")
+endif()
+
 # The README shows main.cpp as its code example: keep the two identical.
 file(READ ${SOURCE_DIR}/tests/consumer/project/main.cpp snippet)
 file(READ ${SOURCE_DIR}/README.md readme)

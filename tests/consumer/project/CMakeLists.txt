@@ -2,7 +2,12 @@
 cmake_minimum_required(VERSION 3.22)
 project(marmot_consumer LANGUAGES CXX)
 
-find_package(marmot 0.1 CONFIG REQUIRED)
+# MARMOT_COMPONENTS (from the test): ask for those components only and build only main.cpp.
+if(DEFINED MARMOT_COMPONENTS)
+  find_package(marmot 0.1 CONFIG REQUIRED COMPONENTS ${MARMOT_COMPONENTS})
+else()
+  find_package(marmot 0.1 CONFIG REQUIRED)
+endif()
 message(STATUS "marmot ${marmot_VERSION} from ${marmot_DIR}")
 
 # The test names the prefix it installed into, so that a marmot found elsewhere (an older install
@@ -27,5 +32,7 @@ foreach(target IN LISTS imported_targets)
   endif()
 endforeach()
 message(STATUS "marmot libraries: ${marmot_libraries}")
-add_executable(link_all link_all.cpp)
-target_link_libraries(link_all PRIVATE ${marmot_libraries})
+if(NOT DEFINED MARMOT_COMPONENTS)
+  add_executable(link_all link_all.cpp)
+  target_link_libraries(link_all PRIVATE ${marmot_libraries})
+endif()
