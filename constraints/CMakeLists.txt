@@ -4,6 +4,7 @@ marmot_add_library(constraints
     src/model_term.cpp
     src/joint_torque.cpp
     src/sirom_wrench.cpp
+    src/friction_cone.cpp
     src/frame_terms.cpp
     src/regularisation.cpp
     src/joint_limits.cpp

@@ -7,13 +7,35 @@
 
 namespace marmot::constraints {
 
+namespace {
+
+std::vector<Contact> localWrenches(const std::vector<std::string>& frames) {
+  std::vector<Contact> out;
+  for (const std::string& f : frames) out.push_back({f, ContactType::Wrench, ReferenceFrame::Local});
+  return out;
+}
+
+}  // namespace
+
 JointTorque::JointTorque(std::shared_ptr<const Model> model, StateLayout layout, TorqueMode mode,
-                         const std::vector<std::string>& contact_frames)
+                         const std::vector<Contact>& contacts)
     : ModelTerm(std::move(model), layout), mode_(mode) {
-  for (const std::string& f : contact_frames) contacts_.push_back(model_->frameIndex(f));
+  for (const Contact& c : contacts) {
+    contacts_.push_back(model_->frameIndex(c.frame));
+    if (c.type == ContactType::Force && c.reference == ReferenceFrame::World)
+      throw std::invalid_argument("JointTorque: the force at '" + c.frame +
+                                  "' acts through the frame's origin: give it in Local or LocalWorldAligned axes "
+                                  "(World means a wrench about the world origin)");
+    types_.push_back(c.type);
+    references_.push_back(c.reference);
+  }
   if (mode == TorqueMode::Dynamic && layout == StateLayout::Configuration)
     throw std::invalid_argument("JointTorque: the dynamic mode needs a (q, v) state (StateLayout::ConfigurationVelocity)");
 }
+
+JointTorque::JointTorque(std::shared_ptr<const Model> model, StateLayout layout, TorqueMode mode,
+                         const std::vector<std::string>& contact_frames)
+    : JointTorque(std::move(model), layout, mode, localWrenches(contact_frames)) {}
 
 template <class S>
 void JointTorque::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const {
@@ -34,10 +56,13 @@ void JointTorque::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) cons
   std::vector<FrameWrench<S>> wrenches(contacts_.size());
   for (std::size_t c = 0; c < contacts_.size(); ++c) {
     const VecX<S>& w = in[next + c];
-    if (w.size() != 6)
-      throw std::invalid_argument("JointTorque: wrench at '" + model_->frames[contacts_[c]].name + "' has size " +
-                                  std::to_string(w.size()) + ", expected 6");
-    wrenches[c] = FrameWrench<S>{contacts_[c], Force<S>(w.template head<3>(), w.template tail<3>()), ReferenceFrame::Local};
+    const bool wrench = types_[c] == ContactType::Wrench;
+    if (w.size() != contactSize(c))
+      throw std::invalid_argument(std::string("JointTorque: ") + (wrench ? "wrench" : "force") + " at '" +
+                                  model_->frames[contacts_[c]].name + "' has size " + std::to_string(w.size()) +
+                                  ", expected " + std::to_string(contactSize(c)));
+    const Vec3<S> moment = wrench ? Vec3<S>(w.template tail<3>()) : Vec3<S>::Zero();
+    wrenches[c] = FrameWrench<S>{contacts_[c], Force<S>(w.template head<3>(), moment), references_[c]};
   }
   auto data = pool<S>().acquire();
   out = rnea<S>(*model_, *data, q, v, a, wrenches);

@@ -4,3 +4,4 @@ foreach(test test_collision_model test_self_collision test_self_collision_soft_m
   target_compile_definitions(${test} PRIVATE MARMOT_COLLISION_ARM_URDF="${CMAKE_CURRENT_SOURCE_DIR}/collision_arm.urdf")
 endforeach()
 target_link_libraries(test_nearest_points PRIVATE fcl)
+marmot_add_test(test_friction_cone SOURCES test_friction_cone.cpp LIBS marmot::constraints)

@@ -6,3 +6,6 @@ marmot_add_test(test_trajectory_io SOURCES test_trajectory_io.cpp LIBS marmot::o
 # `marmot report`'s figures on trajectories made in-process (a MARM single stance, a double
 # integrator) and corrupted: missing or renamed columns, NaN values, joints beyond their limits.
 marmot_add_test(test_trajectory_report SOURCES test_trajectory_report.cpp LIBS marmot::problems)
+# A quadruped standing on point feet with friction cones: forces against the minimum-norm static
+# equilibrium, slopes outside the cone infeasible.
+marmot_add_test(test_point_contacts SOURCES test_point_contacts.cpp LIBS marmot::problems)
