@@ -5,6 +5,7 @@ marmot_add_library(constraints
     src/joint_torque.cpp
     src/sirom_wrench.cpp
     src/friction_cone.cpp
+    src/com_position.cpp
     src/frame_terms.cpp
     src/regularisation.cpp
     src/joint_limits.cpp

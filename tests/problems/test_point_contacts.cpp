@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "marmot/constraints/com_position.hpp"
 #include "marmot/constraints/frame_terms.hpp"
 #include "marmot/constraints/friction_cone.hpp"
 #include "marmot/constraints/joint_limits.hpp"
@@ -143,6 +144,21 @@ class Quadruped : public ::testing::Test {
   }
   std::shared_ptr<const Model> model;
 };
+
+TEST_F(Quadruped, CenterOfMassTermByHand) {
+  // Legs straight down (q = 0, body at the origin): 5 kg at (0.04, -0.015, 0.02); per leg 0.2 kg at
+  // the hip, 0.6 kg 0.125 m and 0.3 kg 0.375 m below it; the hips' x and y cancel.
+  const constraints::CenterOfMassPosition term(model, StateLayout::Configuration, Vec3<double>(0.01, 0.0, -0.5));
+  std::vector<VecX<double>> args{neutralConfiguration(*model)};
+  VecX<double> r(3);
+  term.evaluate(ocp::TermArgs<double>{std::span<const VecX<double>>(args), 0, 0.0, 0.1}, r);
+  const double mass = 5 + 4 * (0.2 + 0.6 + 0.3);
+  EXPECT_NEAR(r[0], 5 * 0.04 / mass - 0.01, 1e-15);
+  EXPECT_NEAR(r[1], 5 * -0.015 / mass, 1e-15);
+  EXPECT_NEAR(r[2], (5 * 0.02 + 4 * (0.6 * -0.125 + 0.3 * -0.375)) / mass + 0.5, 1e-15);
+  EXPECT_THROW(constraints::CenterOfMassPosition(model, StateLayout::Configuration, Vec3<double>(0, std::nan(""), 0)),
+               std::invalid_argument);
+}
 
 TEST_F(Quadruped, StandingForcesAreTheMinimumNormStaticEquilibrium) {
   const StandingSolve s = standOn(model, 0.0, 0.7, FrictionConeForm::Pyramid);
