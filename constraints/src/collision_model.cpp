@@ -4,16 +4,21 @@
 
 #include <cmath>
 #include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "marmot/dynamics/kinematics.hpp"
+#include "mesh_file.hpp"
 #include "shape_geometry.hpp"
 
 namespace marmot::constraints {
@@ -36,6 +41,19 @@ std::shared_ptr<fcl::CollisionGeometryd> makeFclShape(const Shape& s) {
     case ShapeType::Box: return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
     case ShapeType::Cylinder: return std::make_shared<fcl::Cylinderd>(s.size.x(), s.size.y());
     case ShapeType::Sphere: return std::make_shared<fcl::Sphered>(s.size.x());
+    case ShapeType::ConvexHull: {
+      const ConvexHull& hull = *s.hull;
+      auto vertices = std::make_shared<const std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
+      auto faces = std::make_shared<std::vector<int>>();
+      for (const std::vector<int>& face : hull.faces) {
+        faces->push_back(static_cast<int>(face.size()));
+        faces->insert(faces->end(), face.begin(), face.end());
+      }
+      // throw_if_invalid: a hull that is not watertight would silently lose FCL's support-point
+      // walk over vertex neighbours (hulls of more than 32 vertices use it).
+      return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.faces.size()),
+                                            std::shared_ptr<const std::vector<int>>(std::move(faces)), true);
+    }
   }
   throw std::logic_error("makeFclShape: unknown shape type");
 }
@@ -110,7 +128,21 @@ SignedDistance pairDistance(const Shape& a, const SE3<double>& oMa, const fcl::C
     swapped.normal = -swapped.normal;
     return swapped;
   }
-  const SignedDistance gjk = fclDistance(fa, fb, oMa.p, oMb.p, distance_tolerance, penetration_tolerance);
+  // Accuracy of the points returned, in the world frame (FCL's are: FACTS.md). Separated: certified
+  // by polishNearestPoints where it succeeds (box/hull features, cylinder side/cap/rim): exact to
+  // ~1e-15 m; otherwise GJK's, exact to rounding for two polytopes (box, hull: GJK ends on the
+  // contact features) and ~1e-7 m with a cylinder. Overlapping: EPA's witness points, on the
+  // contact features for two polytopes (the Jacobian test holds them to 1e-6), and the depth good
+  // to ~penetration_tolerance with a cylinder.
+  SignedDistance gjk = fclDistance(fa, fb, oMa.p, oMb.p, distance_tolerance, penetration_tolerance);
+  if ((a.type == ShapeType::ConvexHull || b.type == ShapeType::ConvexHull) && gjk.distance > 0.0) {
+    // FCL 0.7's GJK can stop early on hulls (gjk.cpp): check its duality gap along its own normal
+    // and, where it is open, run ours from FCL's estimate.
+    const double gap = gjk.distance - detail::distanceLowerBound(a, oMa, b, oMb, gjk.normal);
+    if (gap > 1e-12 * std::max(1.0, gjk.distance))
+      if (std::optional<SignedDistance> own = detail::gjkDistance(a, oMa, b, oMb, gjk.point_a - gjk.point_b, 1e-15))
+        if (own->distance < gjk.distance) gjk = *own;
+  }
   if (exact_nearest_points)
     if (std::optional<SignedDistance> exact = detail::polishNearestPoints(a, oMa, b, oMb, gjk)) return *exact;
   return gjk;
@@ -120,6 +152,37 @@ void checkDimension(double x, const char* what, const char* shape) {
   if (!(x > 0.0) || !std::isfinite(x))
     throw std::invalid_argument(std::string(shape) + ": " + what + " must be positive and finite, got " +
                                 std::to_string(x));
+}
+
+/// Shape::convexHull, its errors saying only why.
+Shape hullShape(const std::vector<Vec3<double>>& points) {
+  Shape s;
+  s.type = ShapeType::ConvexHull;
+  auto hull = std::make_shared<const ConvexHull>(detail::convexHullOf(points));
+  Vec3<double> lo = hull->vertices.front(), hi = lo;
+  for (const Vec3<double>& v : hull->vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  s.size = hi - lo;
+  s.hull = std::move(hull);
+  return s;
+}
+
+/// Shape::convexHullOfMesh, its errors saying only why ("cannot be read: ...", "is degenerate: ...").
+Shape hullOfMeshFile(const std::string& path, const Vec3<double>& scale) {
+  if (!scale.allFinite() || (scale.array() == 0.0).any())
+    throw std::invalid_argument("has the scale (" + std::to_string(scale.x()) + ", " + std::to_string(scale.y()) +
+                                ", " + std::to_string(scale.z()) + "): it must be finite and nonzero");
+  std::vector<Vec3<double>> points;
+  try {
+    points = detail::readMeshVertices(path);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(std::string("cannot be read: ") + e.what());
+  }
+  for (Vec3<double>& p : points) p = p.cwiseProduct(scale);
+  try {
+    return hullShape(points);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("is degenerate: ") + e.what());
+  }
 }
 
 SE3<double> fromPose(const urdf::Pose& pose) {
@@ -136,6 +199,23 @@ FrameIndex bodyFrame(const Model& model, const std::string& link) {
 
 std::string linkPair(const std::string& a, const std::string& b) { return "'" + a + "' / '" + b + "'"; }
 
+/// A URDF mesh as a convex hull, or why it is not one (`error`, to follow "mesh '<filename>' ").
+struct MeshShape {
+  Shape shape;
+  std::string error;
+};
+
+MeshShape meshShape(const std::string& filename, const Vec3<double>& scale, const CollisionOptions& options) {
+  const detail::MeshPath resolved =
+      detail::resolveMeshFilename(filename, options.mesh_base_directory, options.package_directories);
+  if (resolved.path.empty()) return {Shape{}, "cannot be resolved: it " + resolved.error};
+  try {
+    return {hullOfMeshFile(resolved.path, scale), ""};
+  } catch (const std::invalid_argument& e) {
+    return {Shape{}, "(file '" + resolved.path + "') " + e.what()};
+  }
+}
+
 }  // namespace
 
 const char* toString(ShapeType t) {
@@ -143,6 +223,7 @@ const char* toString(ShapeType t) {
     case ShapeType::Box: return "box";
     case ShapeType::Cylinder: return "cylinder";
     case ShapeType::Sphere: return "sphere";
+    case ShapeType::ConvexHull: return "convex hull";
   }
   return "?";
 }
@@ -151,18 +232,34 @@ Shape Shape::box(double x, double y, double z) {
   checkDimension(x, "size x", "box");
   checkDimension(y, "size y", "box");
   checkDimension(z, "size z", "box");
-  return Shape{ShapeType::Box, Vec3<double>(x, y, z)};
+  return Shape{ShapeType::Box, Vec3<double>(x, y, z), nullptr};
 }
 
 Shape Shape::cylinder(double radius, double length) {
   checkDimension(radius, "radius", "cylinder");
   checkDimension(length, "length", "cylinder");
-  return Shape{ShapeType::Cylinder, Vec3<double>(radius, length, 0.0)};
+  return Shape{ShapeType::Cylinder, Vec3<double>(radius, length, 0.0), nullptr};
 }
 
 Shape Shape::sphere(double radius) {
   checkDimension(radius, "radius", "sphere");
-  return Shape{ShapeType::Sphere, Vec3<double>(radius, 0.0, 0.0)};
+  return Shape{ShapeType::Sphere, Vec3<double>(radius, 0.0, 0.0), nullptr};
+}
+
+Shape Shape::convexHull(const std::vector<Vec3<double>>& points) {
+  try {
+    return hullShape(points);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("convex hull: ") + e.what());
+  }
+}
+
+Shape Shape::convexHullOfMesh(const std::string& path, const Vec3<double>& scale) {
+  try {
+    return hullOfMeshFile(path, scale);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("mesh file '" + path + "' " + e.what());
+  }
 }
 
 SignedDistance signedDistance(const Shape& a, const SE3<double>& oMa, const Shape& b, const SE3<double>& oMb,
@@ -185,13 +282,12 @@ CollisionModel::CollisionModel(Model model, std::vector<CollisionGeometry> geome
     throw std::invalid_argument("CollisionModel: activation_distance must be positive (infinite: exact everywhere), got " +
                                 std::to_string(activation_distance_));
   for (const CollisionGeometry& g : geometries_) {
-    bounding_capsule_.push_back(detail::boundingCapsule(g.shape));
-    const Vec3<double>& s = g.shape.size;
-    switch (g.shape.type) {
-      case ShapeType::Box: bounding_radius_.push_back(0.5 * s.norm()); break;
-      case ShapeType::Cylinder: bounding_radius_.push_back(std::hypot(s.x(), 0.5 * s.y())); break;
-      case ShapeType::Sphere: bounding_radius_.push_back(s.x()); break;
-    }
+    const Shape& s = g.shape;
+    if (s.type == ShapeType::ConvexHull && (!s.hull || s.hull->vertices.size() < 4 || s.hull->faces.size() < 4))
+      throw CollisionModelError("CollisionModel: geometry '" + g.name + "' on link '" + g.link +
+                                "' is a convex hull without a polytope (make it with Shape::convexHull)");
+    bounding_capsule_.push_back(detail::boundingCapsule(s));
+    bounding_radius_.push_back(detail::boundingRadius(s));
   }
   if (!(distance_tolerance_ > 0.0) || !(penetration_tolerance_ > 0.0))
     throw std::invalid_argument("CollisionModel: distance_tolerance and penetration_tolerance must be positive, got " +
@@ -216,7 +312,11 @@ CollisionModel::CollisionModel(Model model, std::vector<CollisionGeometry> geome
     }
     g.joint = model_.frames[g.frame].parent_joint;
     g.joint_placement = model_.frames[g.frame].placement * g.link_placement;
-    shapes->shapes.push_back(makeFclShape(g.shape));
+    try {
+      shapes->shapes.push_back(makeFclShape(g.shape));
+    } catch (const std::exception& e) {  // FCL's validation of a hand-made hull
+      throw CollisionModelError("CollisionModel: geometry '" + g.name + "' on link '" + g.link + "': " + e.what());
+    }
   }
   fcl_shapes_ = std::move(shapes);
 
@@ -257,6 +357,8 @@ CollisionModel CollisionModel::fromUrdfString(const std::string& xml, Model mode
 
   std::vector<std::string> warnings;
   std::vector<CollisionGeometry> geometries;
+  // Each (filename, scale) is resolved, read and hulled once: links often share a mesh.
+  std::map<std::tuple<std::string, double, double, double>, MeshShape> meshes;
   for (const Frame& frame : model.frames) {
     if (frame.type != FrameType::Body) continue;
     const urdf::LinkConstSharedPtr link = urdf->getLink(frame.name);
@@ -290,7 +392,15 @@ CollisionModel CollisionModel::fromUrdfString(const std::string& xml, Model mode
           }
           case urdf::Geometry::MESH: {
             const auto& mesh = static_cast<const urdf::Mesh&>(*c.geometry);
-            const std::string text = where + ": mesh '" + mesh.filename + "' is not supported (primitives only)";
+            const Vec3<double> scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+            const auto key = std::make_tuple(mesh.filename, scale.x(), scale.y(), scale.z());
+            auto it = meshes.find(key);
+            if (it == meshes.end()) it = meshes.emplace(key, meshShape(mesh.filename, scale, options)).first;
+            if (it->second.error.empty()) {
+              g.shape = it->second.shape;
+              break;
+            }
+            const std::string text = where + ": mesh '" + mesh.filename + "' " + it->second.error;
             if (options.strict) throw CollisionModelError(text + " (strict mode)");
             warnings.push_back(text + "; skipped");
             continue;
@@ -318,7 +428,12 @@ CollisionModel CollisionModel::fromUrdfFile(const std::string& path, Model model
   if (!in) throw CollisionModelError("collision model: URDF file '" + path + "' cannot be opened (missing or unreadable)");
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  return fromUrdfString(buffer.str(), std::move(model), options, "file '" + path + "'");
+  CollisionOptions with_directory = options;
+  if (with_directory.mesh_base_directory.empty()) {
+    const std::filesystem::path directory = std::filesystem::path(path).parent_path();
+    with_directory.mesh_base_directory = directory.empty() ? "." : directory.string();
+  }
+  return fromUrdfString(buffer.str(), std::move(model), with_directory, "file '" + path + "'");
 }
 
 std::vector<std::pair<std::string, std::string>> CollisionModel::activePairLinks() const {
@@ -357,7 +472,9 @@ bool farApart(const CollisionModel& model, int a, const SE3<double>& oMa, int b,
   if ((oMa.p - oMb.p).norm() - model.boundingRadius(a) - model.boundingRadius(b) >= cap) return true;
   const BoundingCapsule &ca = model.boundingCapsule(a), &cb = model.boundingCapsule(b);
   const Vec3<double> ha = oMa.R * ca.half_axis, hb = oMb.R * cb.half_axis;
-  return detail::segmentDistance(oMa.p - ha, oMa.p + ha, oMb.p - hb, oMb.p + hb) - ca.radius - cb.radius >= cap;
+  // Primitives' capsules are centred on the origin: oMa.act(0) is oMa.p to the bit.
+  const Vec3<double> pa = oMa.act(ca.centre), pb = oMb.act(cb.centre);
+  return detail::segmentDistance(pa - ha, pa + ha, pb - hb, pb + hb) - ca.radius - cb.radius >= cap;
 }
 }  // namespace
 

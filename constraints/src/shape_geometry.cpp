@@ -86,6 +86,45 @@ struct Feature {
   }
 };
 
+/// The vertices, edges and faces (in that order) of a hull within `tol` of p (shape frame). A face
+/// is parametrised by an orthonormal basis of its plane, bounded by its polygon's bounding box.
+void hullFeaturesAt(const ConvexHull& hull, const Vec3<double>& p, double tol, std::vector<Feature>& out) {
+  using K = Feature::Kind;
+  for (const Vec3<double>& v : hull.vertices)
+    if ((p - v).norm() <= tol) out.push_back(Feature{K::Vertex, v});
+  for (const auto& [i, j] : hull.edges) {
+    const Vec3<double>&a = hull.vertices[i], &b = hull.vertices[j];
+    if (pointSegmentDistance(p, a, b) > tol) continue;
+    Feature f{K::Edge, a, (b - a).normalized()};
+    f.lo[0] = 0.0, f.hi[0] = (b - a).norm();
+    out.push_back(f);
+  }
+  for (std::size_t k = 0; k < hull.faces.size(); ++k) {
+    const Vec3<double>& n = hull.normals[k];
+    if (std::abs(n.dot(p) - hull.offsets[k]) > tol) continue;
+    const std::vector<int>& face = hull.faces[k];
+    // Within tol of the polygon: inside every edge's half-plane, less tol.
+    bool near = true;
+    for (std::size_t i = 0; i < face.size() && near; ++i) {
+      const Vec3<double>& a = hull.vertices[face[i]];
+      const Vec3<double> e = hull.vertices[face[(i + 1) % face.size()]] - a;
+      near = e.cross(p - a).dot(n) >= -tol * e.norm();
+    }
+    if (!near) continue;
+    Feature f{K::Face, hull.vertices[face[0]]};
+    f.u = (hull.vertices[face[1]] - f.o).normalized();
+    f.v = n.cross(f.u);
+    f.lo[0] = f.lo[1] = std::numeric_limits<double>::infinity();
+    f.hi[0] = f.hi[1] = -std::numeric_limits<double>::infinity();
+    for (int i : face) {
+      const Vec3<double> d = hull.vertices[i] - f.o;
+      f.lo[0] = std::min(f.lo[0], d.dot(f.u)), f.hi[0] = std::max(f.hi[0], d.dot(f.u));
+      f.lo[1] = std::min(f.lo[1], d.dot(f.v)), f.hi[1] = std::max(f.hi[1], d.dot(f.v));
+    }
+    out.push_back(f);
+  }
+}
+
 /// The features whose closure holds the point p (shape frame) to within `tol`.
 std::vector<Feature> featuresAt(const Shape& shape, const Vec3<double>& p, double tol) {
   std::vector<Feature> out;
@@ -119,6 +158,8 @@ std::vector<Feature> featuresAt(const Shape& shape, const Vec3<double>& p, doubl
       for (std::size_t i = 0; i < free_axes.size(); ++i) f.lo[i] = -h[free_axes[i]], f.hi[i] = h[free_axes[i]];
       out.push_back(f);
     }
+  } else if (shape.type == ShapeType::ConvexHull) {
+    hullFeaturesAt(*shape.hull, p, tol, out);
   } else if (shape.type == ShapeType::Cylinder) {
     const double R = shape.size.x(), H = shape.size.y() / 2;
     const bool side = std::abs(std::hypot(p.x(), p.y()) - R) <= tol;
@@ -139,7 +180,8 @@ std::vector<Feature> featuresAt(const Shape& shape, const Vec3<double>& p, doubl
   return out;
 }
 
-/// Largest extent of a shape (sets the feature-detection tolerance).
+/// Largest extent of a shape (sets the feature-detection tolerance). A hull's size is its bounding
+/// box, like a box's.
 double extent(const Shape& s) {
   return s.type == ShapeType::Cylinder ? std::max(s.size.x(), s.size.y()) : s.size.maxCoeff();
 }
@@ -223,8 +265,39 @@ BoundingCapsule boundingCapsule(const Shape& shape) {
       c.radius = 0.5 * std::hypot(s[i], s[j]);
       return c;
     }
+    case ShapeType::ConvexHull: {
+      // The axis of the vertices' bounding box along its longest side, through its centre; every
+      // vertex lies between the end planes, so its distance to the segment is that to the line.
+      // A capsule holding every vertex holds their hull (both are convex).
+      const std::vector<Vec3<double>>& v = shape.hull->vertices;
+      Vec3<double> lo = v.front(), hi = v.front();
+      for (const Vec3<double>& p : v) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+      Eigen::Index longest = 0;
+      (hi - lo).maxCoeff(&longest);
+      BoundingCapsule c;
+      c.centre = 0.5 * (lo + hi);
+      c.half_axis[longest] = 0.5 * (hi[longest] - lo[longest]);
+      const Eigen::Index i = (longest + 1) % 3, j = (longest + 2) % 3;
+      for (const Vec3<double>& p : v) c.radius = std::max(c.radius, std::hypot(p[i] - c.centre[i], p[j] - c.centre[j]));
+      return c;
+    }
   }
   throw std::logic_error("boundingCapsule: unknown shape type");
+}
+
+double boundingRadius(const Shape& shape) {
+  const Vec3<double>& s = shape.size;
+  switch (shape.type) {
+    case ShapeType::Box: return 0.5 * s.norm();
+    case ShapeType::Cylinder: return std::hypot(s.x(), 0.5 * s.y());
+    case ShapeType::Sphere: return s.x();
+    case ShapeType::ConvexHull: {
+      double r = 0.0;
+      for (const Vec3<double>& p : shape.hull->vertices) r = std::max(r, p.norm());
+      return r;
+    }
+  }
+  throw std::logic_error("boundingRadius: unknown shape type");
 }
 
 double segmentDistance(const Vec3<double>& p0, const Vec3<double>& p1, const Vec3<double>& q0, const Vec3<double>& q1) {
@@ -289,6 +362,7 @@ PointDistance pointToShape(const Shape& shape, const Vec3<double>& p) {
       if (dr > 0.0 || (dz <= 0.0 && dr > dz)) return {dr, side, u};
       return {dz, cap, Vec3<double>(0.0, 0.0, sz)};
     }
+    case ShapeType::ConvexHull: return pointToHull(*shape.hull, p);
   }
   throw std::logic_error("pointToShape: unknown shape type");
 }

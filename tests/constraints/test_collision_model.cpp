@@ -1,6 +1,7 @@
 // CollisionModel: FCL signed distances between primitives against closed forms (separated and
-// penetrating), geometry read from a URDF, pair filtering (same body, adjacent, excluded), meshes
-// warned or refused, bad input refused with the culprit named, and the shared robots.
+// penetrating), geometry read from a URDF, pair filtering (same body, adjacent, excluded),
+// unresolved meshes warned or refused (test_mesh_collision.cpp covers meshes), bad input refused
+// with the culprit named, and the shared robots.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -230,7 +231,7 @@ std::string armWithMesh() {
   return xml;
 }
 
-TEST(CollisionModel, MeshesAreSkippedWithAWarningOrRefusedInStrictMode) {
+TEST(CollisionModel, UnresolvedMeshesAreSkippedWithAWarningOrRefusedInStrictMode) {
   const std::string xml = armWithMesh();
   const Model model = buildModelFromUrdfString(xml);
   std::vector<std::string> warnings;
@@ -326,10 +327,19 @@ TEST(CollisionModel, Ur5MeshesAreWarnedPerLink) {
   std::vector<std::string> warnings;
   CollisionOptions opt;
   opt.on_warning = [&](const std::string& w) { warnings.push_back(w); };
+  // Its meshes are package://example-robot-data/... files, absent here: each warning names one.
+  opt.package_directories = {"/nonexistent/packages"};
   const CollisionModel cm = CollisionModel::fromUrdfFile(path, model, opt);
   EXPECT_EQ(warnings.size(), 7u);
   EXPECT_EQ(cm.geometries().size(), 1u);  // one box
-  for (const std::string& w : warnings) EXPECT_NE(w.find("link '"), std::string::npos) << w;
+  const std::string mesh_path = "example-robot-data/robots/ur_description/meshes/ur5/collision/";
+  for (const std::string& w : warnings) {
+    EXPECT_NE(w.find("link '"), std::string::npos) << w;
+    EXPECT_NE(w.find("mesh 'package://" + mesh_path), std::string::npos) << w;
+    EXPECT_NE(w.find("cannot be resolved"), std::string::npos) << w;
+    EXPECT_NE(w.find("tried '/nonexistent/packages/" + mesh_path), std::string::npos) << w;
+  }
+  if (!warnings.empty()) std::cout << "ur5: " << warnings[0] << "\n";
   opt.strict = true;
   EXPECT_THROW(CollisionModel::fromUrdfFile(path, model, opt), CollisionModelError);
 }

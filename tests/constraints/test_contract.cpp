@@ -1,5 +1,7 @@
-// One contract for every term of the constraint library (sizes, finiteness, Jet Jacobians in the
-// tangent against central finite differences), then each term's values against hand computations.
+// One contract for every term of the constraint library (sizes, finiteness, Jacobians in the
+// tangent against central finite differences: Jets, or the analytic jacobians() of the terms that
+// supply them, the self-collision terms, here on an arm with mesh geometry), then each term's
+// values against hand computations.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,8 +12,10 @@
 #include "marmot/constraints/joint_limits.hpp"
 #include "marmot/constraints/joint_torque.hpp"
 #include "marmot/constraints/regularisation.hpp"
+#include "marmot/constraints/self_collision_soft_min.hpp"
 #include "marmot/constraints/sirom_wrench.hpp"
 #include "marmot/dynamics/dynamics.hpp"
+#include "constraints/mesh_fixtures.hpp"
 #include "support/test_models.hpp"
 
 namespace marmot::constraints {
@@ -21,7 +25,7 @@ std::shared_ptr<const Model> branchedArm(bool floating) {
   UrdfOptions opt;
   opt.floating_base = floating;
   opt.on_warning = [](const std::string&) {};
-  return std::make_shared<const Model>(buildModelFromUrdfFile(test::projectModel("branched_arm.urdf"), opt));
+  return std::make_shared<const Model>(buildModelFromUrdfFile(::marmot::test::projectModel("branched_arm.urdf"), opt));
 }
 
 /// A term, the spaces of its arguments and a point to test at.
@@ -32,8 +36,14 @@ struct TermCase {
   std::vector<VecX<double>> point;
 };
 
-/// Jacobian of the term w.r.t. the tangent of each argument, with Jets (as the transcription does).
-std::vector<MatX<double>> jetJacobians(const TermCase& c, VecX<double>& value) {
+/// Jacobian of the term w.r.t. the tangent of each argument: its analytic jacobians() where it
+/// supplies them, else with Jets (as the transcription does).
+std::vector<MatX<double>> termJacobians(const TermCase& c, VecX<double>& value) {
+  std::vector<MatX<double>> analytic;
+  for (const auto& s : c.spaces) analytic.push_back(MatX<double>::Zero(c.term->outputSize(), s->ndx()));
+  value = VecX<double>::Zero(c.term->outputSize());
+  if (c.term->jacobians(ocp::TermArgs<double>{std::span<const VecX<double>>(c.point), 0, 0.0, 0.1}, value, analytic))
+    return analytic;
   int n = 0;
   std::vector<int> offset;
   for (const auto& s : c.spaces) {
@@ -101,6 +111,28 @@ std::vector<TermCase> allTerms() {
   }
   cases.push_back({"SiromWrenchLimit", std::make_shared<SiromWrenchLimit>(), {std::make_shared<EuclideanSpace>(6)},
                    {(VecX<double>(6) << 100, -2000, -3000, 40, -60, 200).finished()}});
+  // The self-collision terms (analytic Jacobians) on the test arm with its boxes as STL meshes and
+  // its column a 48-sided OBJ hull, at a posture with every pair clear of contact.
+  {
+    const test::TempDirectory dir;
+    test::ArmGeometry g = test::boxMeshArm(dir, "stl");
+    test::writeObj(dir / "column.obj", test::cylinderMesh(0.05, 0.7, 48));
+    g.column = test::mesh(dir / "column.obj", "0 0 0.35");
+    const std::string urdf = test::armUrdf(g);
+    UrdfOptions uo;
+    uo.on_warning = [](const std::string&) {};
+    const Model arm = buildModelFromUrdfString(urdf, uo);
+    CollisionOptions co;
+    co.strict = true;
+    const auto collision =
+        std::make_shared<const CollisionModel>(CollisionModel::fromUrdfString(urdf, arm, co, "mesh arm"));
+    auto qspace = std::make_shared<ConfigurationSpace>(arm);
+    const VecX<double> q = Eigen::Vector3d(0.3, -0.4, 1.2);
+    cases.push_back({"SelfCollisionDistance/mesh",
+                     std::make_shared<SelfCollisionDistance>(collision, StateLayout::Configuration), {qspace}, {q}});
+    cases.push_back({"SelfCollisionSoftMin/mesh",
+                     std::make_shared<SelfCollisionSoftMin>(collision, StateLayout::Configuration, 20.0), {qspace}, {q}});
+  }
   cases.push_back({"VectorResidual", std::make_shared<VectorResidual>(VecX<double>::Constant(3, 3.0), Eigen::Vector3d(1, 2, 3)),
                    {std::make_shared<EuclideanSpace>(3)}, {Eigen::Vector3d(0.5, -1, 4)}});
   return cases;
@@ -110,12 +142,12 @@ class TermContract : public ::testing::TestWithParam<TermCase> {};
 
 TEST_P(TermContract, SizesFinitenessAndJacobiansAgainstFiniteDifferences) {
   const TermCase& c = GetParam();
-  VecX<double> value_jet;
-  const std::vector<MatX<double>> J = jetJacobians(c, value_jet);
+  VecX<double> value_with_jacobians;
+  const std::vector<MatX<double>> J = termJacobians(c, value_with_jacobians);
   const VecX<double> value = evaluateAt(c, c.point);
   ASSERT_EQ(value.size(), c.term->outputSize());
   ASSERT_TRUE(value.allFinite());
-  EXPECT_LT((value - value_jet).cwiseAbs().maxCoeff(), 1e-12 * (1 + value.cwiseAbs().maxCoeff()));
+  EXPECT_LT((value - value_with_jacobians).cwiseAbs().maxCoeff(), 1e-12 * (1 + value.cwiseAbs().maxCoeff()));
   double worst = 0.0;
   for (std::size_t a = 0; a < c.spaces.size(); ++a) {
     for (int j = 0; j < c.spaces[a]->ndx(); ++j) {
