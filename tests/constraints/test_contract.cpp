@@ -8,7 +8,9 @@
 #include <functional>
 #include <random>
 
+#include "marmot/constraints/com_position.hpp"
 #include "marmot/constraints/frame_terms.hpp"
+#include "marmot/constraints/friction_cone.hpp"
 #include "marmot/constraints/joint_limits.hpp"
 #include "marmot/constraints/joint_torque.hpp"
 #include "marmot/constraints/regularisation.hpp"
@@ -91,6 +93,17 @@ std::vector<TermCase> allTerms() {
     cases.push_back({"JointTorque/dynamic" + tag,
                      std::make_shared<JointTorque>(model, StateLayout::ConfigurationVelocity, TorqueMode::Dynamic, contacts),
                      {xspace, Rnv, R6, R6}, {x, VecX<double>::Random(model->nv), w1, w2}});
+    // Point forces, in the frame's axes at one contact and the world's at the other.
+    auto R3 = std::make_shared<EuclideanSpace>(3);
+    const std::vector<Contact> points = {{"tool_mount", ContactType::Force, ReferenceFrame::Local},
+                                         {"side_arm", ContactType::Force, ReferenceFrame::LocalWorldAligned}};
+    cases.push_back({"JointTorque/point-forces" + tag,
+                     std::make_shared<JointTorque>(model, StateLayout::ConfigurationVelocity, TorqueMode::Dynamic, points),
+                     {xspace, Rnv, R3, R3},
+                     {x, VecX<double>::Random(model->nv), VecX<double>(w1.head<3>()), VecX<double>(w2.head<3>())}});
+    cases.push_back({"CenterOfMassPosition" + tag,
+                     std::make_shared<CenterOfMassPosition>(model, StateLayout::ConfigurationVelocity, Vec3<double>(0.1, 0, 0.2)),
+                     {xspace}, {x}});
     const SE3<double> target(axisAngle<double>(Eigen::Vector3d(1, 2, 3).normalized(), 0.4), Eigen::Vector3d(0.3, -0.2, 0.5));
     for (auto [mode, label] : {std::pair{TargetMode::Pose, "Pose"}, {TargetMode::Position, "Position"},
                                {TargetMode::PositionAxis, "PositionAxis"}, {TargetMode::Axis, "Axis"},
@@ -109,6 +122,10 @@ std::vector<TermCase> allTerms() {
                      std::make_shared<TangentStepResidual>(qspace, VecX<double>::Constant(model->nv, 0.5)),
                      {qspace, qspace}, {q, randomConfiguration(*model, rng)}});
   }
+  for (auto [form, label] : {std::pair{FrictionConeForm::Pyramid, "Pyramid"}, {FrictionConeForm::Quadratic, "Quadratic"}})
+    cases.push_back({std::string("FrictionCone/") + label,
+                     std::make_shared<FrictionCone>(0.7, Vec3<double>(0.2, -0.1, 1.0), form, 6),
+                     {std::make_shared<EuclideanSpace>(3)}, {Eigen::Vector3d(1.5, -0.8, 12.0)}});
   cases.push_back({"SiromWrenchLimit", std::make_shared<SiromWrenchLimit>(), {std::make_shared<EuclideanSpace>(6)},
                    {(VecX<double>(6) << 100, -2000, -3000, 40, -60, 200).finished()}});
   // The self-collision terms (analytic Jacobians) on the test arm with its boxes as STL meshes and
