@@ -19,6 +19,7 @@
 #include "common/json_output.hpp"
 #include "common/usage_error.hpp"
 #include "marmot/ocp/trajectory_io.hpp"
+#include "marmot/ocp/trajectory_mat.hpp"
 #include "marmot/problems/problem_spec.hpp"
 #include "marmot/solvers/solver.hpp"
 
@@ -59,6 +60,7 @@ void runSolve(const SolveRequest& req) {
     checkOutputTarget(req.out + ".json");
     if (!built.urdf.empty()) checkOutputTarget(req.out + ".urdf");
   }
+  if (!req.mat.empty()) checkOutputTarget(req.mat);
 
   solvers::Options options;
   if (req.max_iterations >= 0) options.max_iterations = req.max_iterations;
@@ -76,7 +78,7 @@ void runSolve(const SolveRequest& req) {
   }
   const std::string solver_name = result.solver.empty() ? req.solver : result.solver;
 
-  if (!req.out.empty()) {
+  if (!req.out.empty() || !req.mat.empty()) {
     ocp::TrajectoryMetadata meta;
     meta.problem = spec->name;
     meta.solver = solver_name;
@@ -89,10 +91,15 @@ void runSolve(const SolveRequest& req) {
     meta.time_s = result.time_s;
     for (const auto& [k, v] : built.units) meta.units[k] = v;
     meta.outputs = outputs;
+    const std::string& target = req.out.empty() ? req.mat : req.out;
     if (result.status == solvers::Status::InvalidProblem)
-      throw std::runtime_error("no trajectory to write to '" + req.out + "': " + result.message);
-    ocp::writeTrajectory(req.out, built.trajectory ? built.trajectory(result.solution) : result.solution, meta);
-    if (!built.urdf.empty()) writeFileAtomically(req.out + ".urdf", built.urdf);
+      throw std::runtime_error("no trajectory to write to '" + target + "': " + result.message);
+    const ocp::Solution trajectory = built.trajectory ? built.trajectory(result.solution) : result.solution;
+    if (!req.out.empty()) {
+      ocp::writeTrajectory(req.out, trajectory, meta);
+      if (!built.urdf.empty()) writeFileAtomically(req.out + ".urdf", built.urdf);
+    }
+    if (!req.mat.empty()) ocp::writeTrajectoryMat(req.mat, trajectory, meta);
   }
 
   if (req.json) {
@@ -121,6 +128,7 @@ void runSolve(const SolveRequest& req) {
     }
     doc["trajectory"] = req.out.empty() ? json(nullptr) : json(req.out);
     doc["urdf"] = req.out.empty() || built.urdf.empty() ? json(nullptr) : json(req.out + ".urdf");
+    doc["mat"] = req.mat.empty() ? json(nullptr) : json(req.mat);
     printJson(doc);
   } else {
     std::ostream& o = std::cout;
@@ -144,6 +152,7 @@ void runSolve(const SolveRequest& req) {
                            number(*error) + (r.accepts(*measured) ? " <= " : " > ") + number(r.tolerance));
     }
     if (!req.out.empty()) row("trajectory", req.out + " (+ .json" + (built.urdf.empty() ? "" : ", .urdf: the robot") + ")");
+    if (!req.mat.empty()) row("MAT file", req.mat);
     o << std::flush;
   }
   if (!result.usable())
@@ -182,6 +191,8 @@ void addSolveCommand(CLI::App& app) {
       ->check(wholeNumberAtLeastOne());
   solve->add_option("--out", req->out,
                     "Write the trajectory: FILE (CSV) and FILE.json (docs/formats.md); FILE.urdf for a robot problem")
+      ->check(notEmpty());
+  solve->add_option("--mat", req->mat, "Also (or only) write the trajectory as a MATLAB MAT file (docs/formats.md)")
       ->check(notEmpty());
   solve->add_flag("--json", req->json, "Print one JSON object instead of text");
   solve->add_flag("--verbose", req->verbose, "One log line per solver iteration (stderr with --json)");

@@ -23,6 +23,7 @@ struct SolveRequest {
   std::string integrator;  ///< empty: the problem's default
   int nodes = 0;  ///< 0: the problem's default
   std::string out;
+  std::string mat;  ///< a MATLAB MAT file of the same trajectory, if set
   bool json = false;
   bool verbose = false;
   int max_iterations = -1;  ///< -1: the solver's default

@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "output_target.hpp"
+
 namespace marmot::ocp {
 namespace {
 
@@ -108,18 +110,7 @@ class AtomicFile {
   }
 
  private:
-  /// A rename would replace a FIFO, a device or a socket of that name by a regular file (as root,
-  /// /dev/null); a directory would fail only at the rename, after the other file of the pair.
-  void refuseSpecialFile() const {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::file_status st = fs::status(path_, ec);
-    if (ec || !fs::exists(st) || fs::is_regular_file(st)) return;
-    const char* kind = fs::is_directory(st) ? "a directory" : fs::is_fifo(st) ? "a FIFO" : fs::is_socket(st) ? "a socket"
-                                                          : "a device or other special file";
-    throw std::runtime_error("cannot write trajectory file '" + path_ + "': it exists and is " + kind +
-                             ", not a regular file");
-  }
+  void refuseSpecialFile() const { detail::refuseSpecialFile(path_, "trajectory file"); }
   [[noreturn]] void fail(const std::string& what, int err, bool tmp_exists) {
     if (tmp_exists && created_) {
       ::unlink(tmp_.c_str());
@@ -312,26 +303,35 @@ std::vector<TrajectoryColumn> trajectoryColumns(const Solution& s, const Traject
   return columns;
 }
 
+void detail::checkSolutionShape(const Solution& s, const std::string& writer) {
+  const std::size_t nv = s.variable_names.size();
+  if (s.variable_kinds.size() != nv || s.component_names.size() != nv || s.values.size() != nv)
+    throw std::invalid_argument(writer + ": the solution's names, kinds, component names and values differ in count");
+  if (s.times.size() < 2) throw std::invalid_argument(writer + ": the solution has fewer than 2 node times");
+  const int N = static_cast<int>(s.times.size()) - 1;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::string& name = s.variable_names[v];
+    const std::size_t nodes = expectedNodes(s.variable_kinds[v], N);
+    if (s.values[v].size() != nodes)
+      throw std::invalid_argument(writer + ": variable '" + name + "' has values on " +
+                                  std::to_string(s.values[v].size()) + " nodes, expected " + std::to_string(nodes));
+    for (const VecX<double>& value : s.values[v])
+      if (value.size() != static_cast<Eigen::Index>(s.component_names[v].size()))
+        throw std::invalid_argument(writer + ": variable '" + name + "' has a value of size " +
+                                    std::to_string(value.size()) + ", expected " +
+                                    std::to_string(s.component_names[v].size()) + " (its components)");
+  }
+}
+
 void writeTrajectory(const std::string& path, const Solution& s, const TrajectoryMetadata& metadata) {
   // --- check that the solution can be written as the format says ---
   const std::size_t nv = s.variable_names.size();
-  if (s.variable_kinds.size() != nv || s.component_names.size() != nv || s.values.size() != nv)
-    throw std::invalid_argument("writeTrajectory: the solution's names, kinds, component names and values differ in count");
-  if (s.times.size() < 2) throw std::invalid_argument("writeTrajectory: the solution has fewer than 2 node times");
+  detail::checkSolutionShape(s, "writeTrajectory");
   const int N = static_cast<int>(s.times.size()) - 1;
   for (std::size_t v = 0; v < nv; ++v) {
     const std::string& name = s.variable_names[v];
     checkName("variable", name);
     for (const std::string& c : s.component_names[v]) checkName("component of '" + name + "'", c);
-    const std::size_t nodes = expectedNodes(s.variable_kinds[v], N);
-    if (s.values[v].size() != nodes)
-      throw std::invalid_argument("writeTrajectory: variable '" + name + "' has values on " +
-                                  std::to_string(s.values[v].size()) + " nodes, expected " + std::to_string(nodes));
-    for (const VecX<double>& value : s.values[v])
-      if (value.size() != static_cast<Eigen::Index>(s.component_names[v].size()))
-        throw std::invalid_argument("writeTrajectory: variable '" + name + "' has a value of size " +
-                                    std::to_string(value.size()) + ", expected " +
-                                    std::to_string(s.component_names[v].size()) + " (its components)");
   }
   const std::vector<TrajectoryColumn> columns = trajectoryColumns(s, metadata);
   for (std::size_t i = 0; i < columns.size(); ++i)

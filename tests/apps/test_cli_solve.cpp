@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -157,6 +158,29 @@ TEST(CliSolve, WritesTheTrajectoryAndItsSidecar) {
   EXPECT_EQ(f.solution["u"].size(), 20u);
   std::filesystem::remove(out);
   std::filesystem::remove(out + ".json");
+}
+
+// --mat alone writes only the MAT file (its contents: tests/problems/test_trajectory_io.cpp); a
+// name taken by a directory is refused before the solve.
+TEST(CliSolve, WritesAMatFile) {
+  REQUIRE_A_SOLVER(solver);
+  const std::string mat = (scratch() / "min_time.mat").string();
+  const test::CliResult run =
+      runMarmot({"solve", "min-time-double-integrator", "--solver", solver, "--nodes", "20", "--mat", mat, "--json"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json doc = json::parse(run.out);
+  EXPECT_EQ(doc["mat"], mat);
+  EXPECT_EQ(doc["trajectory"], nullptr);
+  ASSERT_TRUE(std::filesystem::is_regular_file(mat));
+  std::ifstream in(mat, std::ios::binary);
+  std::string header(19, '\0');
+  in.read(header.data(), 19);
+  EXPECT_EQ(header, "MATLAB 5.0 MAT-file");
+  std::filesystem::remove(mat);
+  const std::filesystem::path dir = scratch() / "taken.mat";
+  std::filesystem::create_directories(dir);
+  expectOneLineError(runMarmot({"solve", "double-integrator", "--solver", solver, "--mat", dir.string()}), kFailure,
+                     {dir.string(), "it is a directory"});
 }
 
 TEST(CliSolve, TextReportAndVerboseLogKeepJsonStdoutClean) {
