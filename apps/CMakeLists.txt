@@ -15,6 +15,7 @@ add_executable(marmot
   commands/solve_command.cpp
   commands/marm_urdf_command.cpp
   commands/report_command.cpp
+  commands/export_command.cpp
   common/atomic_file.cpp
   common/json_output.cpp
   common/model_loading.cpp

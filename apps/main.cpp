@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
   addSolveCommand(app);
   addMarmUrdfCommand(app);
   addReportCommand(app);
+  addExportCommand(app);
   // After the commands: CLI11 copies a parent's footer into subcommands created later.
   app.footer("Examples:\n"
              "  marmot model info apps/examples/planar_arm.urdf\n"

@@ -19,5 +19,7 @@ void addSolveCommand(CLI::App& app);
 void addMarmUrdfCommand(CLI::App& app);
 /// `marmot report <trajectory>`: a solved trajectory's figures against their limits.
 void addReportCommand(CLI::App& app);
+/// `marmot export <trajectory> --mat FILE`: a trajectory file as a MATLAB MAT file.
+void addExportCommand(CLI::App& app);
 
 }  // namespace marmot::cli

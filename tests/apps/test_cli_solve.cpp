@@ -161,8 +161,8 @@ TEST(CliSolve, WritesTheTrajectoryAndItsSidecar) {
 }
 
 // --mat alone writes only the MAT file (its contents: tests/problems/test_trajectory_io.cpp); a
-// name taken by a directory is refused before the solve.
-TEST(CliSolve, WritesAMatFile) {
+// name taken by a directory is refused before the solve; `marmot export` converts a trajectory.
+TEST(CliSolve, WritesAMatFileAndExportConvertsTheCsvToTheSame) {
   REQUIRE_A_SOLVER(solver);
   const std::string mat = (scratch() / "min_time.mat").string();
   const test::CliResult run =
@@ -177,6 +177,22 @@ TEST(CliSolve, WritesAMatFile) {
   in.read(header.data(), 19);
   EXPECT_EQ(header, "MATLAB 5.0 MAT-file");
   std::filesystem::remove(mat);
+  // `marmot export` of the CSV a solve wrote gives the MAT file that solve wrote beside it, byte for byte.
+  const std::string csv = (scratch() / "both.csv").string(), both = (scratch() / "both.mat").string(),
+                    exported = (scratch() / "exported.mat").string();
+  ASSERT_EQ(runMarmot({"solve", "double-integrator", "--solver", solver, "--nodes", "8", "--out", csv, "--mat", both})
+                .exit_code,
+            0);
+  const test::CliResult conversion = runMarmot({"export", csv, "--mat", exported});
+  ASSERT_EQ(conversion.exit_code, 0) << conversion.err;
+  EXPECT_EQ(json::parse(conversion.out)["problem"], "double-integrator");
+  auto bytes = [](const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  EXPECT_EQ(bytes(exported), bytes(both));
+  expectOneLineError(runMarmot({"export", csv + ".missing", "--mat", exported}), kFailure, {"does not exist"});
+  expectOneLineError(runMarmot({"export", csv}), kUsage, {"--mat"});
   const std::filesystem::path dir = scratch() / "taken.mat";
   std::filesystem::create_directories(dir);
   expectOneLineError(runMarmot({"solve", "double-integrator", "--solver", solver, "--mat", dir.string()}), kFailure,
