@@ -16,6 +16,7 @@ add_executable(marmot
   commands/marm_urdf_command.cpp
   commands/report_command.cpp
   commands/export_command.cpp
+  commands/model_collisions.cpp
   common/atomic_file.cpp
   common/json_output.cpp
   common/model_loading.cpp

@@ -5,10 +5,11 @@
 namespace marmot::cli {
 
 void addModelCommand(CLI::App& app) {
-  CLI::App* model = app.add_subcommand("model", "Inspect a robot model and evaluate its dynamics");
+  CLI::App* model = app.add_subcommand("model", "Inspect a robot model, evaluate its dynamics, list its collision geometry");
   model->require_subcommand(1);
   addModelInfoCommand(*model);
   addModelEvalCommand(*model);
+  addModelCollisionsCommand(*model);
 }
 
 }  // namespace marmot::cli

@@ -6,5 +6,6 @@ namespace marmot::cli {
 
 void addModelInfoCommand(CLI::App& model);
 void addModelEvalCommand(CLI::App& model);
+void addModelCollisionsCommand(CLI::App& model);
 
 }  // namespace marmot::cli

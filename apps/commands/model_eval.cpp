@@ -22,25 +22,6 @@ struct EvalOptions {
   std::optional<std::string> v, a, tau;
 };
 
-/// Free-flyer quaternions must be unit: the algorithms assume it, and a far-off norm usually means
-/// the coordinates are in the wrong order. Within 1e-6 of unit (hand-typed decimals) they are
-/// normalised; further off they are refused.
-void checkQuaternions(const Model& model, VecX<double>& q) {
-  for (const Joint& j : model.joints) {
-    if (j.type != JointType::FreeFlyer) continue;
-    auto quat = q.segment<4>(j.idx_q + 3);
-    const double norm = quat.norm();
-    if (std::abs(norm - 1.0) > 1e-6) {
-      std::ostringstream os;
-      os.precision(17);
-      os << "--q: the quaternion of joint '" << j.name << "' (" << model.q_names[j.idx_q + 3] << ".."
-         << model.q_names[j.idx_q + 6] << ", x,y,z,w order) has norm " << norm << ", expected 1";
-      throw UsageError(os.str());
-    }
-    quat /= norm;
-  }
-}
-
 /// A configuration outside the URDF limits is still a valid state to evaluate; say so on stderr.
 void warnOutsideLimits(const Model& model, const VecX<double>& q) {
   for (int i = 0; i < model.nq; ++i) {

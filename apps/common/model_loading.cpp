@@ -1,8 +1,11 @@
 #include "common/model_loading.hpp"
 
+#include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "common/one_line.hpp"
+#include "common/usage_error.hpp"
 #include "marmot/dynamics/urdf.hpp"
 
 namespace marmot::cli {
@@ -24,6 +27,22 @@ Model loadModel(const ModelSource& source) {
   options.strict = source.strict;
   options.on_warning = printWarning;
   return buildModelFromUrdfFile(source.urdf_path, options);
+}
+
+void checkQuaternions(const Model& model, VecX<double>& q, const std::string& option) {
+  for (const Joint& j : model.joints) {
+    if (j.type != JointType::FreeFlyer) continue;
+    auto quat = q.segment<4>(j.idx_q + 3);
+    const double norm = quat.norm();
+    if (std::abs(norm - 1.0) > 1e-6) {
+      std::ostringstream os;
+      os.precision(17);
+      os << option << ": the quaternion of joint '" << j.name << "' (" << model.q_names[j.idx_q + 3] << ".."
+         << model.q_names[j.idx_q + 6] << ", x,y,z,w order) has norm " << norm << ", expected 1";
+      throw UsageError(os.str());
+    }
+    quat /= norm;
+  }
 }
 
 void printWarning(const std::string& text) { std::cerr << "marmot: warning: " << oneLine(text) << "\n"; }

@@ -16,6 +16,8 @@ function(marmot_add_cli_test name)
 endfunction()
 
 marmot_add_cli_test(test_cli_model SOURCES test_cli_model_info.cpp test_cli_model_eval.cpp test_cli_errors.cpp)
+# `marmot model collisions` on a test arm with mesh files the test writes.
+marmot_add_cli_test(test_cli_model_collisions SOURCES test_cli_model_collisions.cpp LIBS marmot::constraints)
 marmot_add_cli_test(test_cli_solve SOURCES test_cli_solve.cpp LIBS marmot::problems)
 # `marmot report` on trajectory files made in-process: exit codes, refusals naming file and column.
 marmot_add_cli_test(test_cli_report SOURCES test_cli_report.cpp LIBS marmot::problems)
