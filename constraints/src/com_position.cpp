@@ -9,10 +9,9 @@ namespace marmot::constraints {
 CenterOfMassPosition::CenterOfMassPosition(std::shared_ptr<const Model> model, StateLayout layout, const Vec3<double>& target)
     : ModelTerm(std::move(model), layout), target_(target) {
   if (!target.allFinite()) throw std::invalid_argument("CenterOfMassPosition: the target is not finite");
-  double mass = 0.0;
-  for (const Inertia<double>& b : model_->bodies) mass += b.mass;
-  if (!(mass > 0.0))
-    throw std::invalid_argument("CenterOfMassPosition: model '" + model_->name + "' has no mass, so no centre of mass");
+  if (!(model_->totalMass() > 0.0))  // the moving bodies, as centerOfMass sums them
+    throw std::invalid_argument("CenterOfMassPosition: the moving bodies of model '" + model_->name +
+                                "' have no mass, so no centre of mass");
 }
 
 template <class S>

@@ -17,11 +17,16 @@ FrictionCone::FrictionCone(double mu, const Vec3<double>& normal, FrictionConeFo
   if (form == FrictionConeForm::Pyramid && facets < 3)
     throw std::invalid_argument("FrictionCone: a pyramid needs at least 3 facets, got " + std::to_string(facets));
   normal_ = normal.normalized();
+  if (form != FrictionConeForm::Pyramid) return;
   // A tangent axis from the world axis least aligned with n; e2 = n x e1 makes (e1, e2, n) right-handed.
   Eigen::Index least = 0;
   normal_.cwiseAbs().minCoeff(&least);
-  e1_ = (Vec3<double>::Unit(least) - normal_[least] * normal_).normalized();
-  e2_ = normal_.cross(e1_);
+  const Vec3<double> e1 = (Vec3<double>::Unit(least) - normal_[least] * normal_).normalized();
+  const Vec3<double> e2 = normal_.cross(e1);
+  for (int k = 0; k < facets_; ++k) {
+    const double theta = 2.0 * M_PI * k / facets_;
+    facet_tangents_.push_back(std::cos(theta) * e1 + std::sin(theta) * e2);
+  }
 }
 
 double FrictionCone::pyramidMu() const { return mu_ * std::cos(M_PI / facets_); }
@@ -40,12 +45,8 @@ void FrictionCone::eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) con
     out[1] = S(mu_ * mu_) * fn * fn - ft.squaredNorm();
     return;
   }
-  const double mu_i = pyramidMu();
-  for (int k = 0; k < facets_; ++k) {
-    const double theta = 2.0 * M_PI * k / facets_;
-    const Vec3<double> t = std::cos(theta) * e1_ + std::sin(theta) * e2_;
-    out[1 + k] = S(mu_i) * fn - t.cast<S>().dot(f);
-  }
+  const S mu_i(pyramidMu());
+  for (int k = 0; k < facets_; ++k) out[1 + k] = mu_i * fn - facet_tangents_[k].cast<S>().dot(f);
 }
 
 void FrictionCone::evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const { eval(in, out); }

@@ -1,5 +1,8 @@
 #pragma once
 // What the trajectory writers (CSV, MAT) check before writing a file under a temporary name and renaming it.
+#include <unistd.h>
+
+#include <atomic>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -25,6 +28,16 @@ inline void refuseSpecialFile(const std::string& path, const std::string& what) 
   const char* kind = fs::is_directory(st) ? "a directory" : fs::is_fifo(st) ? "a FIFO" : fs::is_socket(st) ? "a socket"
                                                         : "a device or other special file";
   throw std::runtime_error("cannot write " + what + " '" + path + "': it exists and is " + kind + ", not a regular file");
+}
+
+/// A fresh hidden name beside `path` for the file a writer renames over it: ".NAME.tmp-PID-K".
+inline std::string temporaryPathBeside(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
+  const std::filesystem::path p(path);
+  std::string name = ".";  // built by appending: GCC 12 warns (-Wrestrict, falsely) on "." + string
+  name += p.filename().string();
+  name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  return (p.parent_path() / name).string();
 }
 
 }  // namespace marmot::ocp::detail

@@ -4,7 +4,6 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -71,12 +70,7 @@ class AtomicFile {
  public:
   AtomicFile(const std::string& path, const std::string& content) : path_(path) {
     refuseSpecialFile();
-    static std::atomic<unsigned> counter{0};
-    const std::filesystem::path p(path);
-    std::string name = ".";  // built by appending: GCC 12 warns (-Wrestrict, falsely) on "." + string
-    name += p.filename().string();
-    name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-    tmp_ = (p.parent_path() / name).string();
+    tmp_ = detail::temporaryPathBeside(path);
     const int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd < 0) fail("cannot create a temporary file in its directory", errno, false);
     created_ = true;

@@ -4,13 +4,11 @@
 #include <matio.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -93,12 +91,7 @@ class TemporaryMatFile {
  public:
   explicit TemporaryMatFile(const std::string& path, const std::string& header) : path_(path) {
     detail::refuseSpecialFile(path, "MAT file");
-    static std::atomic<unsigned> counter{0};
-    const std::filesystem::path p(path);
-    std::string name = ".";
-    name += p.filename().string();
-    name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-    tmp_ = (p.parent_path() / name).string();
+    tmp_ = detail::temporaryPathBeside(path);
     mat_ = Mat_CreateVer(tmp_.c_str(), header.c_str(), MAT_FT_MAT5);
     if (mat_ == nullptr) fail("cannot create a temporary file in its directory", errno);
   }

@@ -93,12 +93,6 @@ struct Stance {
   bool torque_limits = true;  ///< the URDF's efforts on the joints (else only the floating-base rows, = 0)
 };
 
-double totalMass(const Model& model) {
-  double mass = 0;
-  for (const Inertia<double>& b : model.bodies) mass += b.mass;
-  return mass;
-}
-
 /// The standing problem (N = 1: both nodes hold the same static problem) on ground whose normal is
 /// tilted by `slope` about the y axis (the footholds stay where they are), solved by Ipopt.
 StandingSolve stand(const Stance& st, double slope, double mu, FrictionConeForm form) {
@@ -114,7 +108,7 @@ StandingSolve stand(const Stance& st, double slope, double mu, FrictionConeForm 
                                                            constraints::TargetMode::Pose));
   const Vec3<double> normal(std::sin(slope), 0.0, std::cos(slope));
   auto cone = std::make_shared<FrictionCone>(mu, normal, form);
-  const double mass = totalMass(*model);
+  const double mass = model->totalMass();
   std::vector<ocp::VariableRef> forces;
   std::vector<Contact> contacts;
   for (std::size_t i = 0; i < st.feet.size(); ++i) {
@@ -166,7 +160,7 @@ std::vector<Vec3<double>> minimumNormForces(const Model& model, const VecX<doubl
     G.block<3, 3>(3, 3 * i) << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
   }
   Vec6<double> weight = Vec6<double>::Zero();
-  weight[2] = totalMass(model) * kGravity;
+  weight[2] = model.totalMass() * kGravity;
   const VecX<double> f = G.transpose() * (G * G.transpose()).ldlt().solve(weight);
   std::vector<Vec3<double>> out;
   for (Eigen::Index i = 0; i < n; ++i) out.push_back(f.segment<3>(3 * i));
@@ -217,7 +211,7 @@ TEST_F(Quadruped, StandingForcesAreTheMinimumNormStaticEquilibrium) {
   const StandingSolve s = stand(stance, 0.0, 0.7, FrictionConeForm::Pyramid);
   ASSERT_EQ(s.result.status, solvers::Status::Converged) << s.result.message;
   EXPECT_LE(s.result.max_violation, 1e-6);
-  const double weight = totalMass(*model) * kGravity;  // 9.4 kg: 92.2 N
+  const double weight = model->totalMass() * kGravity;  // 9.4 kg: 92.2 N
   const std::vector<Vec3<double>> f_star = minimumNormForces(*model, s.q, stance.feet);
   Vec3<double> total = Vec3<double>::Zero();
   for (int i = 0; i < 4; ++i) {
@@ -276,7 +270,7 @@ TEST_P(SharedQuadruped, StandsOnTheMinimumNormForces) {
   const StandingSolve s = stand(st, 0.0, 0.8, FrictionConeForm::Pyramid);
   ASSERT_EQ(s.result.status, solvers::Status::Converged) << s.result.message;
   EXPECT_LE(s.result.max_violation, 1e-6);
-  const double weight = totalMass(m) * kGravity;
+  const double weight = m.totalMass() * kGravity;
   for (std::size_t i = 0; i < 4; ++i) {
     std::printf("RESULT | %s | %s | f = (%.5f, %.5f, %.5f) N | minimum-norm (%.5f, %.5f, %.5f) N\n", m.name.c_str(),
                 st.feet[i].c_str(), s.forces[i].x(), s.forces[i].y(), s.forces[i].z(), f_star[i].x(), f_star[i].y(),

@@ -13,7 +13,7 @@ namespace marmot::constraints {
 
 class CenterOfMassPosition final : public ModelTerm {
  public:
-  /// Throws std::invalid_argument if the target is not finite or the model has no mass.
+  /// Throws std::invalid_argument if the target is not finite or the model's moving bodies have no mass.
   CenterOfMassPosition(std::shared_ptr<const Model> model, StateLayout layout,
                        const Vec3<double>& target = Vec3<double>::Zero());
   int outputSize() const override { return 3; }

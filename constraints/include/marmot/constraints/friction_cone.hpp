@@ -19,6 +19,8 @@
 //   Quadratic: r = (n·f, mu² (n·f)² - |f_t|²) >= (f_min, 0): the exact cone (with the first row
 //     keeping its upper half), smooth, but with a vanishing gradient at f = 0.
 
+#include <vector>
+
 #include "marmot/ocp/term.hpp"
 
 namespace marmot::constraints {
@@ -48,9 +50,10 @@ class FrictionCone final : public ocp::TermFunction {
   template <class S>
   void eval(const ocp::TermArgs<S>& in, Eigen::Ref<VecX<S>> out) const;
   double mu_;
-  Vec3<double> normal_, e1_, e2_;  // e1, e2: tangent axes, (e1, e2, n) right-handed
+  Vec3<double> normal_;
   FrictionConeForm form_;
   int facets_;
+  std::vector<Vec3<double>> facet_tangents_;  // t_k of the pyramid, built once
 };
 
 }  // namespace marmot::constraints
