@@ -17,6 +17,7 @@ add_executable(marmot
   commands/report_command.cpp
   commands/export_command.cpp
   commands/model_collisions.cpp
+  commands/plot_command.cpp
   common/atomic_file.cpp
   common/json_output.cpp
   common/model_loading.cpp

@@ -74,12 +74,14 @@ int main(int argc, char** argv) {
   addMarmUrdfCommand(app);
   addReportCommand(app);
   addExportCommand(app);
+  addPlotCommand(app);
   // After the commands: CLI11 copies a parent's footer into subcommands created later.
   app.footer("Examples:\n"
              "  marmot model info apps/examples/planar_arm.urdf\n"
              "  marmot model eval apps/examples/planar_arm.urdf --q 0.3,-0.6,0.2 --v 0.1,0,0\n"
              "  marmot list\n"
              "  marmot solve cart-pole --solver ipopt --nodes 100 --out swing.csv --json\n"
+             "  marmot plot swing.csv --out swing.svg\n"
              "Run 'marmot <command> --help' for a command's options; docs/cli.md describes the JSON.");
 
   try {

@@ -12,6 +12,7 @@ marmot_add_library(ocp
     src/term.cpp
     src/trajectory_io.cpp
     src/trajectory_mat.cpp
+    src/trajectory_plot.cpp
     src/transcription.cpp
   PUBLIC_DEPS marmot::dynamics
   PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::MATIO)

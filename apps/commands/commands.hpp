@@ -21,5 +21,7 @@ void addMarmUrdfCommand(CLI::App& app);
 void addReportCommand(CLI::App& app);
 /// `marmot export <trajectory> --mat FILE`: a trajectory file as a MATLAB MAT file.
 void addExportCommand(CLI::App& app);
+/// `marmot plot <trajectory> --out FILE.svg`: a trajectory over time against the robot's limits.
+void addPlotCommand(CLI::App& app);
 
 }  // namespace marmot::cli

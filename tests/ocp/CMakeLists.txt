@@ -1,2 +1,4 @@
 marmot_add_test(test_ocp_transcription SOURCES test_transcription.cpp LIBS marmot::ocp)
 marmot_add_test(test_ocp_resample SOURCES test_resample.cpp LIBS marmot::ocp)
+# SVG plots of trajectories: panels, limits from a URDF, drawn points mapped back to the values.
+marmot_add_test(test_ocp_trajectory_plot SOURCES test_trajectory_plot.cpp LIBS marmot::ocp)

@@ -17,31 +17,16 @@
 
 #include "marmot/ocp/trajectory_io.hpp"
 #include "marmot/ocp/trajectory_mat.hpp"
+#include "support/temporary_folder.hpp"
 
 namespace marmot::ocp {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int counter = 0;
-    path = fs::temp_directory_path() /
-           ("marmot_trajectory_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(path)) out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
+/// A fresh folder for one test (removed after it).
+struct TempDir : test::TemporaryFolder {
+  TempDir() : TemporaryFolder("marmot_trajectory_test") {}
 };
 
 std::string slurp(const std::string& path) {
@@ -278,7 +263,7 @@ TEST(TrajectoryMat, UnwritablePlacesAreNamedAndLeaveNothing) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("it exists and is a FIFO"), std::string::npos) << e.what();
   }
-  fs::create_directories(dir.path / "taken.mat");
+  fs::create_directories(dir.path() / "taken.mat");
   EXPECT_THROW(writeTrajectoryMat(dir.file("taken.mat"), sampleSolution(), sampleMetadata()), std::runtime_error);
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"fifo.mat", "old.mat", "taken.mat"}));
   EXPECT_EQ(slurp(dir.file("old.mat")), "previous contents");
@@ -330,7 +315,7 @@ TEST(TrajectoryIo, UnwritablePlacesGiveAnErrorNamingTheFileAndLeaveNothing) {
   EXPECT_THROW(writeTrajectory(dir.file("plain/t.csv"), sampleSolution(), sampleMetadata()), std::runtime_error);
   // The name is taken by a directory: the temporary files are written, the rename fails, both
   // temporary files are removed and nothing else is created.
-  fs::create_directories(dir.path / "taken.csv");
+  fs::create_directories(dir.path() / "taken.csv");
   try {
     writeTrajectory(dir.file("taken.csv"), sampleSolution(), sampleMetadata());
     FAIL() << "no exception";
@@ -340,11 +325,11 @@ TEST(TrajectoryIo, UnwritablePlacesGiveAnErrorNamingTheFileAndLeaveNothing) {
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"plain", "taken.csv"}));
   // Unwritable by permission (only meaningful when not running as root, who may write anyway).
   if (::geteuid() != 0) {
-    fs::create_directories(dir.path / "locked");
-    fs::permissions(dir.path / "locked", fs::perms::owner_read | fs::perms::owner_exec);
+    fs::create_directories(dir.path() / "locked");
+    fs::permissions(dir.path() / "locked", fs::perms::owner_read | fs::perms::owner_exec);
     EXPECT_THROW(writeTrajectory(dir.file("locked/t.csv"), sampleSolution(), sampleMetadata()), std::runtime_error);
-    fs::permissions(dir.path / "locked", fs::perms::owner_all);
-    EXPECT_TRUE(fs::is_empty(dir.path / "locked"));
+    fs::permissions(dir.path() / "locked", fs::perms::owner_all);
+    EXPECT_TRUE(fs::is_empty(dir.path() / "locked"));
   }
 }
 
@@ -361,7 +346,7 @@ TEST(TrajectoryIo, NeverReplacesAFifoOrWritesHalfAPair) {
   }
   EXPECT_TRUE(fs::is_fifo(fifo));
   // The sidecar's name is taken: the CSV must not be renamed into place without it.
-  fs::create_directories(dir.path / "half.csv.json");
+  fs::create_directories(dir.path() / "half.csv.json");
   EXPECT_THROW(writeTrajectory(dir.file("half.csv"), sampleSolution(), sampleMetadata()), std::runtime_error);
   EXPECT_EQ(dir.entries(), (std::vector<std::string>{"half.csv.json", "pipe.csv"}));
 }
