@@ -1,7 +1,8 @@
 // `marmot plot <trajectory> --out FILE.svg [--urdf FILE] [--only NAME]... [--columns K]`: the
 // trajectory's columns over time against the robot's limits, as an SVG figure
 // (ocp/trajectory_plot.hpp). The limits come from --urdf, or from the TRAJECTORY.urdf that
-// `marmot solve --out` writes beside a robot problem's trajectory. stdout: one JSON object (the
+// `marmot solve --out` writes beside a robot problem's trajectory; a problem of the registry named
+// by the sidecar adds its own quantities (ProblemSpec::plot: MARM's SIROM loads). stdout: one JSON object (the
 // file, the panels, the limits drawn, the nodes beyond them). Exit codes: 0 written; 1 a trajectory
 // or URDF that cannot be read, or an SVG that cannot be written; 2 a wrong command line. A plot
 // with nodes beyond their limits still exits 0 (`marmot report` is the check; this is the look).
@@ -13,10 +14,13 @@
 #include "commands/commands.hpp"
 #include "common/atomic_file.hpp"
 #include "common/json_output.hpp"
+#include "common/model_loading.hpp"
 #include "common/usage_error.hpp"
 #include "marmot/dynamics/urdf.hpp"
 #include "marmot/ocp/trajectory_io.hpp"
 #include "marmot/ocp/trajectory_plot.hpp"
+#include "marmot/problems/problem_spec.hpp"
+#include "marmot/problems/trajectory_report.hpp"
 
 namespace marmot::cli {
 namespace {
@@ -41,13 +45,23 @@ void runPlot(const PlotRequest& req) {
     urdf = req.trajectory + ".urdf";
   std::optional<Model> model;
   if (!urdf.empty())
-    model = buildModelFromUrdfFile(urdf, UrdfOptions{false, false, [](const std::string& w) {
-                                                       std::cerr << "marmot: warning: " << w << "\n";
-                                                     }});
+    model = buildModelFromUrdfFile(urdf, UrdfOptions{false, false, [](const std::string& w) { printWarning(w); }});
+
+  // The problem's own quantities (MARM: the SIROM loads), when the sidecar names a known problem.
+  std::vector<ocp::PlotPanel> derived;
+  for (const problems::ProblemSpec& spec : problems::problemSpecs())
+    if (spec.name == file.metadata.problem && spec.plot) {
+      try {
+        derived = spec.plot(file);
+      } catch (const problems::ReportInputError& err) {
+        printWarning("trajectory '" + req.trajectory + "': the quantities of problem '" + spec.name +
+                     "' are not drawn: " + err.what());
+      }
+    }
 
   std::vector<ocp::PlotPanel> panels;
   try {
-    panels = ocp::trajectoryPanels(file, {req.only, model ? &*model : nullptr});
+    panels = ocp::trajectoryPanels(file, {req.only, model ? &*model : nullptr, derived});
   } catch (const std::invalid_argument& err) {
     throw UsageError(std::string("--only ") + err.what());
   }

@@ -84,18 +84,26 @@ std::string variableList(const Solution& s) {
   return out;
 }
 
-/// About `count` round tick values (1, 2 or 5 times a power of ten) inside [lo, hi], and their step.
+/// About `count` round tick values (1, 2 or 5 times a power of ten) inside [lo, hi], at least
+/// three of them (a finer step otherwise), and their step.
 std::pair<std::vector<double>, double> ticks(double lo, double hi, int count) {
+  auto at = [&](double step) {
+    std::vector<double> out;
+    for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step) out.push_back(t);
+    return out;
+  };
   const double raw = (hi - lo) / count;
-  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = magnitude;
-  for (const double f : {1.0, 2.0, 5.0, 10.0})
-    if (f * magnitude >= raw) {
-      step = f * magnitude;
-      break;
-    }
-  std::vector<double> out;
-  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step) out.push_back(t);
+  double step = std::pow(10.0, std::ceil(std::log10(raw)));  // 10^k >= raw; then 5, 2, 1 x 10^(k-1)
+  for (const double f : {0.5, 0.4, 0.5}) {                     // 10^k -> 5 -> 2 -> 1 (x 10^(k-1))
+    if (step * f < raw) break;
+    step *= f;
+  }
+  std::vector<double> out = at(step);
+  for (int finer = 0; out.size() < 3 && finer < 3; ++finer) {
+    const double mantissa = step / std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+    step *= mantissa < 1.5 ? 0.5 : mantissa < 3 ? 0.5 : 0.4;  // 1 -> 0.5, 2 -> 1, 5 -> 2
+    out = at(step);
+  }
   return {out, step};
 }
 
@@ -194,18 +202,27 @@ void renderPanel(std::ostringstream& svg, const PlotPanel& p, double x_offset, d
 std::vector<PlotPanel> trajectoryPanels(const TrajectoryFile& file, const PlotOptions& options) {
   const Solution& s = file.solution;
   // Which columns, in order: every one, or those `only` names (a variable's in the file's order).
+  // (v, c) a column of variable v; (npos, i) derived panel i.
+  constexpr std::size_t kDerived = static_cast<std::size_t>(-1);
   std::vector<std::pair<std::size_t, std::size_t>> chosen;
   auto add = [&](std::size_t v, std::size_t c) {
     if (std::find(chosen.begin(), chosen.end(), std::make_pair(v, c)) == chosen.end()) chosen.emplace_back(v, c);
+  };
+  auto derivedMatches = [&](std::size_t i, const std::string& name) {
+    const std::string& column = options.derived[i].column;
+    return column == name || column.rfind(name + ".", 0) == 0;
   };
   auto plottable = [&](std::size_t v) { return s.variable_kinds[v] != VariableKind::Single; };
   if (options.only.empty()) {
     for (std::size_t v = 0; v < s.variable_names.size(); ++v)
       if (plottable(v))
         for (std::size_t c = 0; c < s.component_names[v].size(); ++c) add(v, c);
+    for (std::size_t i = 0; i < options.derived.size(); ++i) add(kDerived, i);
   }
   for (const std::string& name : options.only) {
     bool found = false;
+    for (std::size_t i = 0; i < options.derived.size(); ++i)
+      if (derivedMatches(i, name)) add(kDerived, i), found = true;
     for (std::size_t v = 0; v < s.variable_names.size() && !found; ++v) {
       const std::string& var = s.variable_names[v];
       const bool whole = name == var;
@@ -220,13 +237,40 @@ std::vector<PlotPanel> trajectoryPanels(const TrajectoryFile& file, const PlotOp
       for (std::size_t c = 0; c < s.component_names[v].size(); ++c)
         if (whole || c == component) add(v, c);
     }
-    if (!found)
+    if (!found) {
+      std::string derived;
+      for (const PlotPanel& p : options.derived) {
+        const std::string group = p.column.substr(0, p.column.find('.'));
+        if (derived.find("'" + group + "'") == std::string::npos) derived += (derived.empty() ? "" : ", ") + ("'" + group + "'");
+      }
       throw std::invalid_argument("'" + name + "' is no variable or column of the trajectory (its variables: " +
-                                  variableList(s) + ")");
+                                  variableList(s) + (derived.empty() ? "" : "; derived: " + derived) + ")");
+    }
   }
 
+  auto countOutside = [](PlotPanel& p) {
+    p.outside = p.non_finite = 0;
+    p.first_outside = -1;
+    for (std::size_t k = 0; k < p.values.size(); ++k) {
+      const double x = p.values[k];
+      if (!std::isfinite(x)) {
+        ++p.non_finite;
+      } else if (x < p.lower || x > p.upper) {
+        if (p.outside++ == 0) p.first_outside = static_cast<int>(k);
+      }
+    }
+  };
   std::vector<PlotPanel> panels;
   for (const auto& [v, c] : chosen) {
+    if (v == kDerived) {
+      PlotPanel p = options.derived[c];
+      if (p.times.size() != p.values.size())
+        throw std::invalid_argument("derived panel '" + p.column + "': " + std::to_string(p.times.size()) +
+                                    " times for " + std::to_string(p.values.size()) + " values");
+      countOutside(p);
+      panels.push_back(std::move(p));
+      continue;
+    }
     PlotPanel p;
     const std::string& var = s.variable_names[v];
     const std::string& component = s.component_names[v][c];
@@ -244,14 +288,7 @@ std::vector<PlotPanel> trajectoryPanels(const TrajectoryFile& file, const PlotOp
       p.values.push_back(values[k][static_cast<Eigen::Index>(c)]);
     }
     if (options.model) applyLimits(*options.model, var, component, p);
-    for (std::size_t k = 0; k < p.values.size(); ++k) {
-      const double x = p.values[k];
-      if (!std::isfinite(x)) {
-        ++p.non_finite;
-      } else if (x < p.lower || x > p.upper) {
-        if (p.outside++ == 0) p.first_outside = static_cast<int>(k);
-      }
-    }
+    countOutside(p);
     panels.push_back(std::move(p));
   }
   return panels;

@@ -22,4 +22,4 @@ marmot_add_cli_test(test_cli_solve SOURCES test_cli_solve.cpp LIBS marmot::probl
 # `marmot report` on trajectory files made in-process: exit codes, refusals naming file and column.
 marmot_add_cli_test(test_cli_report SOURCES test_cli_report.cpp LIBS marmot::problems)
 # `marmot plot` on trajectories written in-process: limits from the URDF, the robot beside the file, refusals.
-marmot_add_cli_test(test_cli_plot SOURCES test_cli_plot.cpp LIBS marmot::ocp)
+marmot_add_cli_test(test_cli_plot SOURCES test_cli_plot.cpp LIBS marmot::problems)

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../problems/report_inputs.hpp"
 #include "cli_runner.hpp"
 #include "marmot/ocp/trajectory_io.hpp"
 #include "support/temporary_folder.hpp"
@@ -105,6 +106,35 @@ TEST(CliPlot, FindsTheRobotBesideTheTrajectoryUnlessToldNot) {
   EXPECT_TRUE(doc.at("urdf").is_null());
   EXPECT_TRUE(doc.at("limited").empty());
   EXPECT_TRUE(doc.at("outside").empty());
+}
+
+TEST(CliPlot, AMarmTrajectoryAddsItsSiromLoadsAndWarnsWhenItCannot) {
+  const ocp::Solution marm = test::marmTrajectory(*test::marmSingleStanceModel());
+  const std::string traj = test::writeReportInput(test::reportInputPath("cli_plot_marm.csv"), marm, "marm-single-stance-1g");
+  Folder f;
+  test::CliResult run = runMarmot({"plot", traj, "--out", f.file("s.svg"), "--only", "sirom", "--no-limits"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  json doc = json::parse(run.out);
+  EXPECT_EQ(doc.at("panels"), 4);
+  EXPECT_EQ(doc.at("limited"), json({"sirom.arm_1_TCP.axial_force", "sirom.arm_1_TCP.radial_force",
+                                     "sirom.arm_1_TCP.axial_torque", "sirom.arm_1_TCP.bending_moment"}));
+  EXPECT_EQ(run.err, "");
+
+  ocp::Solution dropped = marm;
+  test::dropColumn(dropped, "f_arm_1_TCP", "mz");
+  const std::string broken =
+      test::writeReportInput(test::reportInputPath("cli_plot_marm_drop.csv"), dropped, "marm-single-stance-1g");
+  run = runMarmot({"plot", broken, "--out", f.file("q.svg"), "--only", "q.arm_1_joint_2", "--no-limits"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(json::parse(run.out).at("panels"), 1);
+  const std::vector<std::string> err = test::lines(run.err);
+  ASSERT_EQ(err.size(), 1u) << run.err;
+  EXPECT_NE(err[0].find("marmot: warning: trajectory '" + broken + "'"), std::string::npos) << err[0];
+  EXPECT_NE(err[0].find("missing column 'f_arm_1_TCP.mz'"), std::string::npos) << err[0];
+  // Asking for what cannot be drawn is refused, naming what there is.
+  run = runMarmot({"plot", broken, "--out", f.file("x.svg"), "--only", "sirom", "--no-limits"});
+  EXPECT_EQ(run.exit_code, kUsage) << run.err;
+  EXPECT_NE(run.err.find("'sirom' is no variable or column"), std::string::npos) << run.err;
 }
 
 void expectRefusal(const test::CliResult& run, int code, std::initializer_list<std::string> culprits) {

@@ -138,6 +138,7 @@ struct DrawnPanel {
   std::vector<std::vector<std::pair<double, double>>> lines;  ///< polylines, in data units
   std::vector<double> limits;                                 ///< limit lines, in data units
   std::vector<int> outside_nodes;
+  std::vector<double> y_ticks;  ///< the values the y axis labels
 };
 
 double attribute(const std::string& tag, const std::string& name) {
@@ -175,6 +176,9 @@ std::map<std::string, DrawnPanel> parse(const std::string& svg) {
       EXPECT_NEAR(v(attribute(limit_tag, "y1")), attribute(limit_tag, "data-value"), 0.006 * (d.y1 - d.y0) / d.height);
       d.limits.push_back(attribute(limit_tag, "data-value"));
     }
+    const std::regex tick_re("<text class=\"tick\" x=\"[^\"]*\" y=\"[^\"]*\" text-anchor=\"end\">([^<]*)<");
+    for (auto l = std::sregex_iterator(body.begin(), body.end(), tick_re); l != std::sregex_iterator(); ++l)
+      d.y_ticks.push_back(std::stod((*l)[1]));
     const std::regex dot_re("<circle class=\"outside\" data-node=\"(\\d+)\"");
     for (auto l = std::sregex_iterator(body.begin(), body.end(), dot_re); l != std::sregex_iterator(); ++l)
       d.outside_nodes.push_back(std::stoi((*l)[1]));
@@ -228,6 +232,8 @@ TEST(TrajectoryPlot, TheDrawnPointsAreTheTrajectorysValues) {
     for (std::size_t k = 0; k < p.values.size(); ++k)
       if (std::isfinite(p.values[k]) && (p.values[k] < p.lower || p.values[k] > p.upper)) beyond.push_back(int(k));
     EXPECT_EQ(d.outside_nodes, beyond);
+    EXPECT_GE(d.y_ticks.size(), 3u) << "at least three labelled values on the y axis";
+    for (const double t : d.y_ticks) EXPECT_TRUE(t >= d.y0 - 1e-9 && t <= d.y1 + 1e-9) << t;
   }
   EXPECT_EQ(drawn.at("gain.k").lines.size(), 2u) << "the NaN at node 2 breaks the line";
   EXPECT_EQ(drawn.at("q.hinge").outside_nodes, (std::vector<int>{2, 3}));

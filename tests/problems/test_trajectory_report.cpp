@@ -5,9 +5,12 @@
 // trajectory of an unusable solve never passing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "marmot/ocp/trajectory_plot.hpp"
+#include "marmot/problems/problem_spec.hpp"
 #include "marmot/problems/trajectory_report.hpp"
 #include "report_inputs.hpp"
 
@@ -204,6 +207,80 @@ TEST_F(StanceReportTest, ANaNWrenchFailsEverySiromRow) {
     EXPECT_TRUE(std::isnan(row.value)) << name;
     EXPECT_FALSE(row.within()) << name;
     EXPECT_EQ(row.detail, "node 1 (t = 1 s)") << name;
+  }
+}
+
+// marmot plot's SIROM panels (ProblemSpec::plot): hand values at two nodes, the report's limits,
+// and the same maxima as the report's SIROM rows (the two read the same columns).
+TEST_F(StanceReportTest, SiromPanelsGiveTheLoadsNodeByNodeAgainstTheReportsLimits) {
+  ocp::Solution s = trajectory();
+  const double at2[6] = {300, 400, -2000, 90, 120, -50}, at3[6] = {0, 0, 1200, 96, 128, 430};
+  const char* names[6] = {"fx", "fy", "fz", "mx", "my", "mz"};
+  const double elsewhere[6] = {0, 0, -1000, 10, 10, 0};
+  for (int i = 0; i < 6; ++i) {
+    for (const int k : {0, 1, 4}) test::setValue(s, "f_arm_1_TCP", names[i], k, elsewhere[i]);
+    test::setValue(s, "f_arm_1_TCP", names[i], 2, at2[i]);
+    test::setValue(s, "f_arm_1_TCP", names[i], 3, at3[i]);
+  }
+  const std::string path = test::writeReportInput(test::reportInputPath("sirom_plot.csv"), s, kMarm);
+  const ocp::TrajectoryFile file = ocp::readTrajectory(path);
+  const ProblemSpec& spec = findProblem(kMarm);
+  ASSERT_TRUE(spec.plot);
+  const std::vector<ocp::PlotPanel> derived = spec.plot(file);
+  ASSERT_EQ(derived.size(), 4u);
+  auto panel = [&](const std::string& name) -> const ocp::PlotPanel& {
+    for (const ocp::PlotPanel& p : derived)
+      if (p.column == "sirom.arm_1_TCP." + name) return p;
+    throw std::out_of_range(name);
+  };
+  EXPECT_EQ(panel("axial_force").values[2], -2000);
+  EXPECT_EQ(panel("axial_force").values[3], 1200);
+  EXPECT_EQ(panel("axial_force").lower, -5000);
+  EXPECT_EQ(panel("axial_force").upper, 5000);
+  EXPECT_DOUBLE_EQ(panel("radial_force").values[2], 500);
+  EXPECT_EQ(panel("radial_force").upper, 5000);
+  EXPECT_EQ(panel("axial_torque").values[3], 430);
+  EXPECT_EQ(panel("axial_torque").upper, 420);
+  EXPECT_DOUBLE_EQ(panel("bending_moment").values[2], 150);
+  EXPECT_DOUBLE_EQ(panel("bending_moment").values[3], 160);
+  EXPECT_EQ(panel("bending_moment").upper, 150);
+  EXPECT_EQ(panel("bending_moment").times, file.solution.times);
+
+  // Drawn through trajectoryPanels: the nodes beyond are counted there (150 is on the limit).
+  const auto panels = ocp::trajectoryPanels(file, {{"sirom"}, nullptr, derived});
+  ASSERT_EQ(panels.size(), 4u);
+  EXPECT_EQ(panels[3].column, "sirom.arm_1_TCP.bending_moment");
+  EXPECT_EQ(panels[3].outside, 1);
+  EXPECT_EQ(panels[3].first_outside, 3);
+  EXPECT_EQ(panels[2].outside, 1);  // axial torque 430 > 420
+  EXPECT_EQ(panels[0].outside, 0);
+
+  const TrajectoryReport r = reportTrajectory(file);
+  auto largest = [](const ocp::PlotPanel& p, double sign) {
+    double m = -INFINITY;
+    for (const double v : p.values) m = std::max(m, sign * v);
+    return m;
+  };
+  EXPECT_DOUBLE_EQ(rowOf(r, "SIROM arm_1_TCP", "axial compression").value, std::max(0.0, largest(panel("axial_force"), -1)));
+  EXPECT_DOUBLE_EQ(rowOf(r, "SIROM arm_1_TCP", "axial tension").value, std::max(0.0, largest(panel("axial_force"), 1)));
+  EXPECT_DOUBLE_EQ(rowOf(r, "SIROM arm_1_TCP", "radial force").value, largest(panel("radial_force"), 1));
+  EXPECT_DOUBLE_EQ(rowOf(r, "SIROM arm_1_TCP", "bending moment").value, largest(panel("bending_moment"), 1));
+  EXPECT_DOUBLE_EQ(rowOf(r, "SIROM arm_1_TCP", "axial torque").value,
+                   std::max(largest(panel("axial_torque"), 1), largest(panel("axial_torque"), -1)));
+  EXPECT_EQ(rowOf(r, "SIROM arm_1_TCP", "bending moment").limit, panel("bending_moment").upper);
+  EXPECT_EQ(rowOf(r, "SIROM arm_1_TCP", "axial torque").limit, panel("axial_torque").upper);
+}
+
+TEST_F(StanceReportTest, SiromPanelsRefuseAMissingWrenchColumnNamingIt) {
+  ocp::Solution s = trajectory();
+  test::dropColumn(s, "f_arm_1_TCP", "my");
+  const ocp::TrajectoryFile file =
+      ocp::readTrajectory(test::writeReportInput(test::reportInputPath("sirom_plot_drop.csv"), s, kMarm));
+  try {
+    findProblem(kMarm).plot(file);
+    FAIL() << "drew SIROM panels without f_arm_1_TCP.my";
+  } catch (const ReportInputError& e) {
+    EXPECT_TRUE(hasText(e.what(), "missing column 'f_arm_1_TCP.my'")) << e.what();
   }
 }
 

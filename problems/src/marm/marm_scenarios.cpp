@@ -17,6 +17,7 @@
 #include "marmot/problems/marm/double_stance.hpp"
 #include "marmot/problems/marm/single_stance.hpp"
 #include "marmot/problems/marm/single_stance_0g.hpp"
+#include "marmot/problems/marm/stance_report.hpp"
 
 namespace marmot::marm {
 
@@ -147,6 +148,13 @@ std::vector<ReportRow> reportMarmDoubleStanceNoTile(const ocp::TrajectoryFile& f
 }
 std::vector<ReportRow> reportMarmDoubleStanceTile(const ocp::TrajectoryFile& file) {
   return reportMarmDoubleStance(file, true);
+}
+
+std::vector<ocp::PlotPanel> plotMarmSingleStance(const ocp::TrajectoryFile& file) {
+  return marm::siromPanels(file.solution, {marm::marmTcpFrame(1)});
+}
+std::vector<ocp::PlotPanel> plotMarmDoubleStance(const ocp::TrajectoryFile& file) {
+  return marm::siromPanels(file.solution, {marm::marmTcpFrame(1), marm::marmTcpFrame(3)});
 }
 
 }  // namespace marmot::problems::detail

@@ -310,4 +310,35 @@ std::vector<ReportRow> stanceReport(const StanceReportSpec& spec, const ocp::Sol
   return rows;
 }
 
+std::vector<ocp::PlotPanel> siromPanels(const ocp::Solution& trajectory, const std::vector<std::string>& frames,
+                                        const constraints::SiromLimits& limits) {
+  std::vector<ocp::PlotPanel> panels;
+  for (const std::string& frame : frames) {
+    const auto f = byName(trajectory, "f_" + frame, kWrenchNames, "the wrench at " + frame + " (N, N m)");
+    auto panel = [&](const std::string& name, const char* unit, double lower, double upper, const char* limit,
+                     auto fn) {
+      ocp::PlotPanel p;
+      p.column = "sirom." + frame + "." + name;
+      p.unit = unit;
+      for (std::size_t k = 0; k < f.size() && k < trajectory.times.size(); ++k) {
+        p.times.push_back(trajectory.times[k]);
+        p.values.push_back(fn(f[k]));
+      }
+      p.end_time = trajectory.times.empty() ? 0.0 : trajectory.times.back();
+      p.lower = lower, p.upper = upper;
+      p.limit = std::string("SIROM ") + limit;
+      panels.push_back(std::move(p));
+    };
+    panel("axial_force", "N", -limits.compression, limits.tension, "compression and tension limits",
+          [](const VecX<double>& w) { return w[2]; });
+    panel("radial_force", "N", -kInf, limits.radial, "radial force limit",
+          [](const VecX<double>& w) { return std::hypot(w[0], w[1]); });
+    panel("axial_torque", "N m", -limits.axial_torque, limits.axial_torque, "axial torque limit",
+          [](const VecX<double>& w) { return w[5]; });
+    panel("bending_moment", "N m", -kInf, limits.bending, "bending moment limit",
+          [](const VecX<double>& w) { return std::hypot(w[3], w[4]); });
+  }
+  return panels;
+}
+
 }  // namespace marmot::marm

@@ -47,6 +47,10 @@ struct PlotOptions {
   std::vector<std::string> only;
   /// Where limits come from; null: no limits.
   const Model* model = nullptr;
+  /// Quantities computed from the trajectory elsewhere, with their own limits (a problem's: MARM's
+  /// SIROM loads, problems::ProblemSpec::plot): drawn after the columns; `only` names one by its
+  /// column or all whose column starts with "NAME.". Their outside counts are recomputed here.
+  std::vector<PlotPanel> derived;
 };
 
 /// The panels of `file`. Throws std::invalid_argument naming an entry of `only` that is no

@@ -21,6 +21,7 @@
 #include "marmot/ocp/problem.hpp"
 #include "marmot/ocp/solution.hpp"
 #include "marmot/ocp/trajectory_io.hpp"
+#include "marmot/ocp/trajectory_plot.hpp"
 
 namespace marmot::problems {
 
@@ -84,6 +85,9 @@ struct ProblemSpec {
   std::string default_integrator = "rk4";
   /// The problem's own figures of a solved trajectory (marmot report); null: none beyond ranges.
   std::function<std::vector<ReportRow>(const ocp::TrajectoryFile&)> report;
+  /// The problem's own quantities over time against their limits (marmot plot draws them after the
+  /// columns; MARM: the SIROM loads); null: none.
+  std::function<std::vector<ocp::PlotPanel>(const ocp::TrajectoryFile&)> plot;
 
   /// builder(settings), with nodes = default_nodes when settings.nodes == 0 and the default
   /// integrator when settings.integrator is empty.

@@ -19,6 +19,7 @@
 #include "marmot/constraints/collision_model.hpp"
 #include "marmot/constraints/sirom_wrench.hpp"
 #include "marmot/ocp/solution.hpp"
+#include "marmot/ocp/trajectory_plot.hpp"
 #include "marmot/problems/trajectory_report.hpp"
 
 namespace marmot::marm {
@@ -48,5 +49,13 @@ StanceReportSpec limb2SwingReport(std::shared_ptr<const Model> model,
 /// tau or a stance wrench, or one of their columns, has a column the model does not know, or has
 /// them on the wrong number of nodes.
 std::vector<problems::ReportRow> stanceReport(const StanceReportSpec& spec, const ocp::Solution& trajectory);
+
+/// The SIROM loads of each latched interface over time against their limits, for `marmot plot`
+/// (the report's SIROM rows, node by node), from the f_<frame> columns (interface frame, z along the
+/// approach axis): "sirom.<frame>.axial_force" f_z in [-compression, tension], ".radial_force"
+/// |(f_x, f_y)| <= radial, ".axial_torque" m_z in [-axial_torque, axial_torque] and
+/// ".bending_moment" |(m_x, m_y)| <= bending. Throws problems::ReportInputError as stanceReport.
+std::vector<ocp::PlotPanel> siromPanels(const ocp::Solution& trajectory, const std::vector<std::string>& frames,
+                                        const constraints::SiromLimits& limits = {});
 
 }  // namespace marmot::marm
