@@ -69,7 +69,9 @@ void printNearPairs(const marmot::constraints::CollisionModel& collision, const 
     marmot::constraints::computeDistances(collision, data, q[k]);
     for (int i = 0; i < collision.numPairs(); ++i)
       if (data.distances[i].distance < margin + 1e-4)
-        lines[i] += " " + std::to_string(k) + ":" + std::to_string(data.distances[i].distance);
+        // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive, GCC bug 105329) on
+        // `" " + std::to_string(k)`.
+        lines[i].append(" ").append(std::to_string(k)).append(":").append(std::to_string(data.distances[i].distance));
   }
   for (int i = 0; i < collision.numPairs(); ++i)
     if (!lines[i].empty()) std::cout << "    near pair " << collision.describePair(i) << " at" << lines[i] << "\n";
