@@ -21,9 +21,11 @@ BuiltProblem buildMarmDoubleStanceNoTile(const ProblemSettings& settings);
 std::vector<ReportRow> reportMarmDoubleStanceNoTile(const ocp::TrajectoryFile& file);
 BuiltProblem buildMarmDoubleStanceTile(const ProblemSettings& settings);
 std::vector<ReportRow> reportMarmDoubleStanceTile(const ocp::TrajectoryFile& file);
-/// The SIROM loads of the latched interfaces over time (ProblemSpec::plot).
-std::vector<ocp::PlotPanel> plotMarmSingleStance(const ocp::TrajectoryFile& file);
-std::vector<ocp::PlotPanel> plotMarmDoubleStance(const ocp::TrajectoryFile& file);
+/// The report's figures node by node (ProblemSpec::plot: marm::stancePanels).
+std::vector<ocp::PlotPanel> plotMarmSingleStance1g(const ocp::TrajectoryFile& file);
+std::vector<ocp::PlotPanel> plotMarmSingleStance0g(const ocp::TrajectoryFile& file);
+std::vector<ocp::PlotPanel> plotMarmDoubleStanceNoTile(const ocp::TrajectoryFile& file);
+std::vector<ocp::PlotPanel> plotMarmDoubleStanceTile(const ocp::TrajectoryFile& file);
 
 /// The minimum-time double integrator with the final time bounded above by `max_final_time`
 /// (shared by min-time-double-integrator and min-time-infeasible; `problem` names it in errors).

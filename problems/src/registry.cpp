@@ -60,18 +60,18 @@ const std::vector<ProblemSpec>& problemSpecs() {
       {"marm-single-stance-1g",
        "MARM single stance under 1 g, quasi-static (paper II-B): limb 2 swings between sockets 1.5 m from the stance "
        "socket, limb 3 carries the tile; torque, SIROM, self-collision and tilt limits",
-       30, detail::buildMarmSingleStance1g, "none", detail::reportMarmSingleStance1g, detail::plotMarmSingleStance},
+       30, detail::buildMarmSingleStance1g, "none", detail::reportMarmSingleStance1g, detail::plotMarmSingleStance1g},
       {"marm-single-stance-0g",
        "MARM single stance without gravity, dynamic (q, v, a, wrench; discrete dynamics), the same transport in 6 s; "
        "minimum effort, reported against a 20 N m joint torque budget",
-       6, detail::buildMarmSingleStance0g, "none", detail::reportMarmSingleStance0g, detail::plotMarmSingleStance},
+       6, detail::buildMarmSingleStance0g, "none", detail::reportMarmSingleStance0g, detail::plotMarmSingleStance0g},
       {"marm-double-stance",
        "MARM double stance under 1 g, quasi-static: limbs 1 and 3 latched, limb 2 moves to the next socket 1.5 m "
        "away; torque, SIROM, self-collision and tilt limits",
-       30, detail::buildMarmDoubleStanceNoTile, "none", detail::reportMarmDoubleStanceNoTile, detail::plotMarmDoubleStance},
+       30, detail::buildMarmDoubleStanceNoTile, "none", detail::reportMarmDoubleStanceNoTile, detail::plotMarmDoubleStanceNoTile},
       {"marm-double-stance-tile",
        "marm-double-stance with limb 2 carrying the tile from its slot to the next one",
-       30, detail::buildMarmDoubleStanceTile, "none", detail::reportMarmDoubleStanceTile, detail::plotMarmDoubleStance},
+       30, detail::buildMarmDoubleStanceTile, "none", detail::reportMarmDoubleStanceTile, detail::plotMarmDoubleStanceTile},
   };
   return specs;
 }

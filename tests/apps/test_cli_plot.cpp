@@ -119,6 +119,9 @@ TEST(CliPlot, AMarmTrajectoryAddsItsSiromLoadsAndWarnsWhenItCannot) {
   EXPECT_EQ(doc.at("limited"), json({"sirom.arm_1_TCP.axial_force", "sirom.arm_1_TCP.radial_force",
                                      "sirom.arm_1_TCP.axial_torque", "sirom.arm_1_TCP.bending_moment"}));
   EXPECT_EQ(run.err, "");
+  run = runMarmot({"plot", traj, "--out", f.file("k.svg"), "--only", "self_collision,base.tilt", "--no-limits"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(json::parse(run.out).at("limited"), json({"self_collision.smallest_distance", "base.tilt"}));
 
   ocp::Solution dropped = marm;
   test::dropColumn(dropped, "f_arm_1_TCP", "mz");

@@ -226,8 +226,9 @@ TEST_F(StanceReportTest, SiromPanelsGiveTheLoadsNodeByNodeAgainstTheReportsLimit
   const ocp::TrajectoryFile file = ocp::readTrajectory(path);
   const ProblemSpec& spec = findProblem(kMarm);
   ASSERT_TRUE(spec.plot);
-  const std::vector<ocp::PlotPanel> derived = spec.plot(file);
-  ASSERT_EQ(derived.size(), 4u);
+  std::vector<ocp::PlotPanel> derived = spec.plot(file);
+  ASSERT_EQ(derived.size(), 6u);  // 4 SIROM loads, self-collision, tilt (the next test)
+  derived.resize(4);
   auto panel = [&](const std::string& name) -> const ocp::PlotPanel& {
     for (const ocp::PlotPanel& p : derived)
       if (p.column == "sirom.arm_1_TCP." + name) return p;
@@ -269,6 +270,38 @@ TEST_F(StanceReportTest, SiromPanelsGiveTheLoadsNodeByNodeAgainstTheReportsLimit
                    std::max(largest(panel("axial_torque"), 1), largest(panel("axial_torque"), -1)));
   EXPECT_EQ(rowOf(r, "SIROM arm_1_TCP", "bending moment").limit, panel("bending_moment").upper);
   EXPECT_EQ(rowOf(r, "SIROM arm_1_TCP", "axial torque").limit, panel("axial_torque").upper);
+}
+
+// The kinematic panels (self-collision distance, base tilt) against the report's figures: the
+// smallest distance and largest tilt over the nodes are the report's, with its limits; a node
+// whose q is not finite has NaN there, as the report's figure fails there.
+TEST_F(StanceReportTest, CollisionAndTiltPanelsHoldTheReportsFiguresNodeByNode) {
+  ocp::Solution s = trajectory();
+  const ocp::TrajectoryFile file =
+      ocp::readTrajectory(test::writeReportInput(test::reportInputPath("stance_plot.csv"), s, kMarm));
+  const std::vector<ocp::PlotPanel> panels = findProblem(kMarm).plot(file);
+  ASSERT_EQ(panels.size(), 6u);
+  const ocp::PlotPanel& distance = panels[4];
+  const ocp::PlotPanel& tilt = panels[5];
+  ASSERT_EQ(distance.column, "self_collision.smallest_distance");
+  ASSERT_EQ(tilt.column, "base.tilt");
+  ASSERT_EQ(distance.values.size(), s.times.size());
+  const TrajectoryReport r = reportTrajectory(file);
+  const ReportRow& smallest = rowOf(r, "self-collision", "smallest distance");
+  const ReportRow& largest = rowOf(r, "base", "largest tilt");
+  EXPECT_EQ(*std::min_element(distance.values.begin(), distance.values.end()), smallest.value);
+  EXPECT_EQ(distance.lower, smallest.limit);
+  EXPECT_DOUBLE_EQ(*std::max_element(tilt.values.begin(), tilt.values.end()), largest.value);
+  EXPECT_DOUBLE_EQ(tilt.upper, largest.limit);
+  // The base is upright in this trajectory: no tilt at any node.
+  for (const double t : tilt.values) EXPECT_NEAR(t, 0.0, 1e-6);
+
+  test::setValue(s, "q", "arm_2_joint_2", 2, NAN);
+  const std::vector<ocp::PlotPanel> broken = findProblem(kMarm).plot(
+      ocp::readTrajectory(test::writeReportInput(test::reportInputPath("stance_plot_nan.csv"), s, kMarm)));
+  EXPECT_TRUE(std::isnan(broken[4].values[2]));
+  EXPECT_TRUE(std::isnan(broken[5].values[2]));
+  EXPECT_FALSE(std::isnan(broken[4].values[1]));
 }
 
 TEST_F(StanceReportTest, SiromPanelsRefuseAMissingWrenchColumnNamingIt) {

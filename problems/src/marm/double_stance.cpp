@@ -173,11 +173,14 @@ DoubleStanceProblem buildDoubleStance(const MarmParameters& parameters_in, const
   return out;
 }
 
+StanceReportSpec doubleStanceReportSpec(const DoubleStanceSetup& setup, const DoubleStanceSettings& s) {
+  return limb2SwingReport(setup.model, setup.collision, {marmTcpFrame(1), marmTcpFrame(3)}, setup.s1, setup.goal,
+                          s.collision_margin, s.max_tilt, setup.swing_clearance);
+}
+
 std::vector<problems::ReportRow> doubleStanceReport(const DoubleStanceSetup& setup, const DoubleStanceSettings& s,
                                                     const ocp::Solution& trajectory) {
-  return stanceReport(limb2SwingReport(setup.model, setup.collision, {marmTcpFrame(1), marmTcpFrame(3)}, setup.s1,
-                                       setup.goal, s.collision_margin, s.max_tilt, setup.swing_clearance),
-                      trajectory);
+  return stanceReport(doubleStanceReportSpec(setup, s), trajectory);
 }
 
 }  // namespace marmot::marm

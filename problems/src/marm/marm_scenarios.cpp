@@ -150,11 +150,31 @@ std::vector<ReportRow> reportMarmDoubleStanceTile(const ocp::TrajectoryFile& fil
   return reportMarmDoubleStance(file, true);
 }
 
-std::vector<ocp::PlotPanel> plotMarmSingleStance(const ocp::TrajectoryFile& file) {
-  return marm::siromPanels(file.solution, {marm::marmTcpFrame(1)});
+std::vector<ocp::PlotPanel> plotMarmSingleStance1g(const ocp::TrajectoryFile& file) {
+  marm::SingleStanceSettings s;
+  s.nodes = static_cast<int>(file.solution.times.size()) - 1;
+  return marm::stancePanels(
+      marm::singleStanceReportSpec(marm::singleStanceSetup(marm::singleStanceParameters(), s), s), file.solution);
 }
-std::vector<ocp::PlotPanel> plotMarmDoubleStance(const ocp::TrajectoryFile& file) {
-  return marm::siromPanels(file.solution, {marm::marmTcpFrame(1), marm::marmTcpFrame(3)});
+std::vector<ocp::PlotPanel> plotMarmSingleStance0g(const ocp::TrajectoryFile& file) {
+  marm::ZeroGravitySettings z;
+  z.nodes = static_cast<int>(file.solution.times.size()) - 1;
+  return marm::stancePanels(
+      marm::zeroGravityReportSpec(
+          marm::singleStanceSetup(marm::singleStanceParameters(), marm::zeroGravityStanceSettings(z)), z),
+      file.solution);
+}
+std::vector<ocp::PlotPanel> plotMarmDoubleStance(const ocp::TrajectoryFile& file, bool tile) {
+  const marm::DoubleStanceSettings s =
+      doubleStanceSettings(static_cast<int>(file.solution.times.size()) - 1, tile);
+  return marm::stancePanels(
+      marm::doubleStanceReportSpec(marm::doubleStanceSetup(marm::singleStanceParameters(), s), s), file.solution);
+}
+std::vector<ocp::PlotPanel> plotMarmDoubleStanceNoTile(const ocp::TrajectoryFile& file) {
+  return plotMarmDoubleStance(file, false);
+}
+std::vector<ocp::PlotPanel> plotMarmDoubleStanceTile(const ocp::TrajectoryFile& file) {
+  return plotMarmDoubleStance(file, true);
 }
 
 }  // namespace marmot::problems::detail

@@ -133,11 +133,14 @@ SingleStanceProblem buildSingleStance(const MarmParameters& parameters_in, const
 
 namespace marmot::marm {
 
+StanceReportSpec singleStanceReportSpec(const SingleStanceSetup& setup, const SingleStanceSettings& s) {
+  return limb2SwingReport(setup.model, setup.collision, {marmTcpFrame(1)}, setup.s1, setup.s2, s.collision_margin,
+                          s.max_tilt, s.clearance);
+}
+
 std::vector<problems::ReportRow> singleStanceReport(const SingleStanceSetup& setup, const SingleStanceSettings& s,
                                                     const ocp::Solution& trajectory) {
-  return stanceReport(limb2SwingReport(setup.model, setup.collision, {marmTcpFrame(1)}, setup.s1, setup.s2,
-                                       s.collision_margin, s.max_tilt, s.clearance),
-                      trajectory);
+  return stanceReport(singleStanceReportSpec(setup, s), trajectory);
 }
 
 }  // namespace marmot::marm

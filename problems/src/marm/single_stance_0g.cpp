@@ -158,12 +158,16 @@ ZeroGravityProblem buildSingleStanceZeroGravity(const MarmParameters& parameters
   return out;
 }
 
-std::vector<problems::ReportRow> zeroGravityReport(const SingleStanceSetup& setup, const ZeroGravitySettings& z,
-                                                   const ocp::Solution& trajectory) {
+StanceReportSpec zeroGravityReportSpec(const SingleStanceSetup& setup, const ZeroGravitySettings& z) {
   StanceReportSpec spec = limb2SwingReport(setup.model, setup.collision, {marmTcpFrame(1)}, setup.s1, setup.s2,
                                            z.collision_margin, z.max_tilt, z.clearance);
   spec.torque_budget = z.torque_budget;
-  return stanceReport(spec, trajectory);
+  return spec;
+}
+
+std::vector<problems::ReportRow> zeroGravityReport(const SingleStanceSetup& setup, const ZeroGravitySettings& z,
+                                                   const ocp::Solution& trajectory) {
+  return stanceReport(zeroGravityReportSpec(setup, z), trajectory);
 }
 
 }  // namespace marmot::marm

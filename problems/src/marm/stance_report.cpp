@@ -341,4 +341,41 @@ std::vector<ocp::PlotPanel> siromPanels(const ocp::Solution& trajectory, const s
   return panels;
 }
 
+std::vector<ocp::PlotPanel> stancePanels(const StanceReportSpec& spec, const ocp::Solution& trajectory) {
+  const Model& m = *spec.model;
+  const auto q = byName(trajectory, "q", m.q_names, "the configuration of model '" + m.name + "'");
+  std::vector<ocp::PlotPanel> panels = siromPanels(trajectory, spec.stance_frames, spec.sirom);
+  ocp::PlotPanel distance, tilt;
+  distance.column = "self_collision.smallest_distance";
+  distance.unit = "m";
+  distance.lower = spec.collision_margin;
+  distance.limit = "self-collision margin";
+  tilt.column = "base.tilt";
+  tilt.unit = "deg";
+  tilt.upper = spec.max_tilt * 180 / M_PI;
+  tilt.limit = "largest base tilt";
+  constraints::CollisionData cd(*spec.collision);
+  Data<double> data(m);
+  const FrameIndex pelvis = m.frameIndex("pelvis");
+  for (std::size_t k = 0; k < q.size() && k < trajectory.times.size(); ++k) {
+    distance.times.push_back(trajectory.times[k]);
+    tilt.times.push_back(trajectory.times[k]);
+    if (!invalidConfiguration(m, q[k]).empty()) {  // forward kinematics is undefined there
+      distance.values.push_back(kNaN);
+      tilt.values.push_back(kNaN);
+      continue;
+    }
+    constraints::computeDistances(*spec.collision, cd, q[k]);
+    double smallest = kInf;
+    for (int p = 0; p < spec.collision->numPairs(); ++p) smallest = std::min(smallest, cd.distances[p].distance);
+    distance.values.push_back(smallest);
+    forwardKinematics<double>(m, data, q[k]);
+    tilt.values.push_back(std::acos(std::clamp(framePlacement<double>(m, data, pelvis).R(2, 2), -1.0, 1.0)) * 180 / M_PI);
+  }
+  distance.end_time = tilt.end_time = trajectory.times.empty() ? 0.0 : trajectory.times.back();
+  panels.push_back(std::move(distance));
+  panels.push_back(std::move(tilt));
+  return panels;
+}
+
 }  // namespace marmot::marm

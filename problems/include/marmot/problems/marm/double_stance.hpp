@@ -79,6 +79,8 @@ DoubleStanceProblem buildDoubleStance(const MarmParameters& parameters, const Do
 
 /// The paper's figures (stance_report.hpp) for a double-stance trajectory with the Derived tau,
 /// f_arm_1_TCP and f_arm_3_TCP.
+/// What doubleStanceReport checks, for stancePanels too.
+StanceReportSpec doubleStanceReportSpec(const DoubleStanceSetup& setup, const DoubleStanceSettings& settings);
 std::vector<problems::ReportRow> doubleStanceReport(const DoubleStanceSetup& setup, const DoubleStanceSettings& settings,
                                                     const ocp::Solution& trajectory);
 

@@ -23,6 +23,7 @@
 #include "marmot/ocp/solution.hpp"
 #include "marmot/problems/trajectory_report.hpp"
 #include "marmot/problems/marm/marm_parameters.hpp"
+#include "marmot/problems/marm/stance_report.hpp"
 
 namespace marmot::marm {
 
@@ -102,6 +103,8 @@ SingleStanceSetup singleStanceSetup(const MarmParameters& parameters, const Sing
 /// TCP errors at the start and goal sockets, the swing clearance, each joint's range of motion.
 std::vector<problems::ReportRow> singleStanceReport(const SingleStanceSetup& setup, const SingleStanceSettings& settings,
                                                     const ocp::Solution& trajectory);
+/// What singleStanceReport checks (stance_report.hpp), for stancePanels too.
+StanceReportSpec singleStanceReportSpec(const SingleStanceSetup& setup, const SingleStanceSettings& settings);
 
 /// Builds the scenario for the robot of `parameters` (its tile is put on limb 3). The initial guess
 /// pivots the start posture about S0 by the yaw that carries S1 to S2, compensated by the stance

@@ -53,6 +53,8 @@ ZeroGravityProblem buildSingleStanceZeroGravity(const MarmParameters& parameters
 
 /// The report of a trajectory with Derived tau and f_arm_1_TCP: the single-stance figures, and the
 /// largest actuated |tau| against the torque budget.
+/// What zeroGravityReport checks, for stancePanels too.
+StanceReportSpec zeroGravityReportSpec(const SingleStanceSetup& setup, const ZeroGravitySettings& settings);
 std::vector<problems::ReportRow> zeroGravityReport(const SingleStanceSetup& setup, const ZeroGravitySettings& settings,
                                                    const ocp::Solution& trajectory);
 

@@ -58,4 +58,11 @@ std::vector<problems::ReportRow> stanceReport(const StanceReportSpec& spec, cons
 std::vector<ocp::PlotPanel> siromPanels(const ocp::Solution& trajectory, const std::vector<std::string>& frames,
                                         const constraints::SiromLimits& limits = {});
 
+/// Everything of the report that varies along the trajectory, node by node, for `marmot plot`: the
+/// SIROM panels of spec.stance_frames (spec.sirom), "self_collision.smallest_distance" (the
+/// smallest exact distance over the pairs at each node, m, >= spec.collision_margin) and
+/// "base.tilt" (deg, <= spec.max_tilt). A node whose q forward kinematics cannot take (not finite,
+/// a non-unit quaternion) has NaN there. Throws problems::ReportInputError as stanceReport.
+std::vector<ocp::PlotPanel> stancePanels(const StanceReportSpec& spec, const ocp::Solution& trajectory);
+
 }  // namespace marmot::marm
