@@ -29,19 +29,19 @@ struct PlotRequest {
   std::string trajectory, out, urdf;
   std::vector<std::string> only;
   int columns = 3;
-  bool no_limits = false;
+  bool no_urdf = false;
 };
 
 void runPlot(const PlotRequest& req) {
   if (req.out.empty()) throw UsageError("--out: an empty file name");
-  if (req.no_limits && !req.urdf.empty()) throw UsageError("--no-limits and --urdf: choose one");
+  if (req.no_urdf && !req.urdf.empty()) throw UsageError("--no-urdf and --urdf: choose one");
   if (const std::optional<std::string> problem = outputTargetProblem(req.out))
     throw std::runtime_error("cannot write '" + req.out + "': " + *problem);
   const ocp::TrajectoryFile file = ocp::readTrajectory(req.trajectory);
 
   // The robot: the one named, else the one `marmot solve --out` wrote beside the trajectory.
   std::string urdf = req.urdf;
-  if (urdf.empty() && !req.no_limits && std::filesystem::is_regular_file(req.trajectory + ".urdf"))
+  if (urdf.empty() && !req.no_urdf && std::filesystem::is_regular_file(req.trajectory + ".urdf"))
     urdf = req.trajectory + ".urdf";
   std::optional<Model> model;
   if (!urdf.empty())
@@ -98,7 +98,7 @@ void addPlotCommand(CLI::App& app) {
   cmd->add_option("--out", req->out, "The SVG file to write")->required();
   cmd->add_option("--urdf", req->urdf, "Robot whose joint limits to draw (default: TRAJECTORY.urdf if it exists)")
       ->check(CLI::ExistingFile);
-  cmd->add_flag("--no-limits", req->no_limits, "Draw no limits, even with a TRAJECTORY.urdf beside the file");
+  cmd->add_flag("--no-urdf", req->no_urdf, "Read no robot (no joint limits), even with a TRAJECTORY.urdf beside the file");
   cmd->add_option("--only", req->only, "Variables (tau) or columns (tau.knee) to draw, in this order; repeatable or comma-separated")
       ->delimiter(',');
   cmd->add_option("--columns", req->columns, "Panels per row")->check(CLI::Range(1, 64));

@@ -100,7 +100,7 @@ TEST(CliPlot, FindsTheRobotBesideTheTrajectoryUnlessToldNot) {
   EXPECT_EQ(doc.at("urdf"), traj + ".urdf");
   EXPECT_EQ(doc.at("panels"), 4);
   EXPECT_EQ(doc.at("outside").size(), 2u);
-  run = runMarmot({"plot", traj, "--out", f.file("b.svg"), "--no-limits"});
+  run = runMarmot({"plot", traj, "--out", f.file("b.svg"), "--no-urdf"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   doc = json::parse(run.out);
   EXPECT_TRUE(doc.at("urdf").is_null());
@@ -112,14 +112,14 @@ TEST(CliPlot, AMarmTrajectoryAddsItsSiromLoadsAndWarnsWhenItCannot) {
   const ocp::Solution marm = test::marmTrajectory(*test::marmSingleStanceModel());
   const std::string traj = test::writeReportInput(test::reportInputPath("cli_plot_marm.csv"), marm, "marm-single-stance-1g");
   Folder f;
-  test::CliResult run = runMarmot({"plot", traj, "--out", f.file("s.svg"), "--only", "sirom", "--no-limits"});
+  test::CliResult run = runMarmot({"plot", traj, "--out", f.file("s.svg"), "--only", "sirom", "--no-urdf"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   json doc = json::parse(run.out);
   EXPECT_EQ(doc.at("panels"), 4);
   EXPECT_EQ(doc.at("limited"), json({"sirom.arm_1_TCP.axial_force", "sirom.arm_1_TCP.radial_force",
                                      "sirom.arm_1_TCP.axial_torque", "sirom.arm_1_TCP.bending_moment"}));
   EXPECT_EQ(run.err, "");
-  run = runMarmot({"plot", traj, "--out", f.file("k.svg"), "--only", "self_collision,base.tilt", "--no-limits"});
+  run = runMarmot({"plot", traj, "--out", f.file("k.svg"), "--only", "self_collision,base.tilt", "--no-urdf"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(json::parse(run.out).at("limited"), json({"self_collision.smallest_distance", "base.tilt"}));
 
@@ -127,7 +127,7 @@ TEST(CliPlot, AMarmTrajectoryAddsItsSiromLoadsAndWarnsWhenItCannot) {
   test::dropColumn(dropped, "f_arm_1_TCP", "mz");
   const std::string broken =
       test::writeReportInput(test::reportInputPath("cli_plot_marm_drop.csv"), dropped, "marm-single-stance-1g");
-  run = runMarmot({"plot", broken, "--out", f.file("q.svg"), "--only", "q.arm_1_joint_2", "--no-limits"});
+  run = runMarmot({"plot", broken, "--out", f.file("q.svg"), "--only", "q.arm_1_joint_2", "--no-urdf"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(json::parse(run.out).at("panels"), 1);
   const std::vector<std::string> err = test::lines(run.err);
@@ -135,7 +135,7 @@ TEST(CliPlot, AMarmTrajectoryAddsItsSiromLoadsAndWarnsWhenItCannot) {
   EXPECT_NE(err[0].find("marmot: warning: trajectory '" + broken + "'"), std::string::npos) << err[0];
   EXPECT_NE(err[0].find("missing column 'f_arm_1_TCP.mz'"), std::string::npos) << err[0];
   // Asking for what cannot be drawn is refused, naming what there is.
-  run = runMarmot({"plot", broken, "--out", f.file("x.svg"), "--only", "sirom", "--no-limits"});
+  run = runMarmot({"plot", broken, "--out", f.file("x.svg"), "--only", "sirom", "--no-urdf"});
   EXPECT_EQ(run.exit_code, kUsage) << run.err;
   EXPECT_NE(run.err.find("'sirom' is no variable or column"), std::string::npos) << run.err;
 }
