@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "number_text.hpp"
 #include "output_target.hpp"
 
 namespace marmot::ocp {
@@ -25,12 +26,7 @@ constexpr int kVersion = 1;
 
 std::string sidecarPath(const std::string& path) { return path + ".json"; }
 
-/// Shortest text that reads back as the same double ("nan", "inf", "-inf" for non-finite values).
-std::string formatNumber(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+using detail::formatNumber;
 
 /// JSON has no NaN or infinity: those become null.
 json numberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }

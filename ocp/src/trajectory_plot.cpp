@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+
+#include "number_text.hpp"
 
 namespace marmot::ocp {
 namespace {
@@ -33,15 +34,8 @@ std::string escaped(const std::string& text) {
   return out;
 }
 
-/// Shortest round-trip text of a double (data attributes: the tests invert the mapping with them).
-std::string exact(double v) {
-  char buf[32];
-  for (int precision = 15; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
+// Data attributes are written round-trip exact: the tests invert the mapping with them.
+using detail::formatNumber;
 
 std::string pixels(double v) {
   char buf[32];
@@ -101,7 +95,7 @@ std::pair<std::vector<double>, double> ticks(double lo, double hi, int count) {
   std::vector<double> out = at(step);
   for (int finer = 0; out.size() < 3 && finer < 3; ++finer) {
     const double mantissa = step / std::pow(10.0, std::floor(std::log10(step) + 1e-9));
-    step *= mantissa < 1.5 ? 0.5 : mantissa < 3 ? 0.5 : 0.4;  // 1 -> 0.5, 2 -> 1, 5 -> 2
+    step *= mantissa < 3 ? 0.5 : 0.4;  // 1 -> 0.5, 2 -> 1, 5 -> 2
     out = at(step);
   }
   return {out, step};
@@ -131,8 +125,8 @@ void renderPanel(std::ostringstream& svg, const PlotPanel& p, double x_offset, d
   auto X = [&](double t) { return kLeft + kPlotWidth * (t - x0) / (x1 - x0); };
   auto Y = [&](double v) { return kTop + kPlotHeight * (y1 - v) / (y1 - y0); };
 
-  svg << "<g class=\"panel\" data-column=\"" << escaped(p.column) << "\" data-x0=\"" << exact(x0) << "\" data-x1=\""
-      << exact(x1) << "\" data-y0=\"" << exact(y0) << "\" data-y1=\"" << exact(y1) << "\" data-left=\"" << kLeft
+  svg << "<g class=\"panel\" data-column=\"" << escaped(p.column) << "\" data-x0=\"" << formatNumber(x0) << "\" data-x1=\""
+      << formatNumber(x1) << "\" data-y0=\"" << formatNumber(y0) << "\" data-y1=\"" << formatNumber(y1) << "\" data-left=\"" << kLeft
       << "\" data-top=\"" << kTop << "\" data-width=\"" << kPlotWidth << "\" data-height=\"" << kPlotHeight
       << "\" data-outside=\"" << p.outside << "\" transform=\"translate(" << pixels(x_offset) << "," << pixels(y_offset)
       << ")\">\n";
@@ -162,7 +156,7 @@ void renderPanel(std::ostringstream& svg, const PlotPanel& p, double x_offset, d
       << "\" text-anchor=\"middle\">time [s]</text>\n";
   for (const double limit : {p.lower, p.upper})
     if (std::isfinite(limit))
-      svg << "<line class=\"limit\" data-value=\"" << exact(limit) << "\" x1=\"" << kLeft << "\" x2=\""
+      svg << "<line class=\"limit\" data-value=\"" << formatNumber(limit) << "\" x1=\"" << kLeft << "\" x2=\""
           << kLeft + kPlotWidth << "\" y1=\"" << pixels(Y(limit)) << "\" y2=\"" << pixels(Y(limit)) << "\"/>\n";
 
   // The line, one polyline per run of finite values.

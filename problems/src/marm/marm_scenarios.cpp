@@ -99,10 +99,25 @@ BuiltProblem buildMarmDoubleStance(const std::string& name, const ProblemSetting
                    {{marm::marmTcpFrame(1), "w1"}, {marm::marmTcpFrame(3), "w3"}});
 }
 
-std::vector<ReportRow> reportMarmDoubleStance(const ocp::TrajectoryFile& file, bool tile) {
-  const marm::DoubleStanceSettings s =
-      doubleStanceSettings(static_cast<int>(file.solution.times.size()) - 1, tile);
-  return marm::doubleStanceReport(marm::doubleStanceSetup(marm::singleStanceParameters(), s), s, file.solution);
+/// The intervals of a trajectory file (its nodes - 1): the size each scenario's report is set up for.
+int intervalsOf(const ocp::TrajectoryFile& file) { return static_cast<int>(file.solution.times.size()) - 1; }
+
+// What each scenario's report checks, for a trajectory of its size: `marmot report` reads its rows
+// (marm::stanceReport) and `marmot plot` the same figures node by node (marm::stancePanels).
+marm::StanceReportSpec singleStance1gSpec(const ocp::TrajectoryFile& file) {
+  marm::SingleStanceSettings s;
+  s.nodes = intervalsOf(file);
+  return marm::singleStanceReportSpec(marm::singleStanceSetup(marm::singleStanceParameters(), s), s);
+}
+marm::StanceReportSpec singleStance0gSpec(const ocp::TrajectoryFile& file) {
+  marm::ZeroGravitySettings z;
+  z.nodes = intervalsOf(file);
+  return marm::zeroGravityReportSpec(
+      marm::singleStanceSetup(marm::singleStanceParameters(), marm::zeroGravityStanceSettings(z)), z);
+}
+marm::StanceReportSpec doubleStanceSpec(const ocp::TrajectoryFile& file, bool tile) {
+  const marm::DoubleStanceSettings s = doubleStanceSettings(intervalsOf(file), tile);
+  return marm::doubleStanceReportSpec(marm::doubleStanceSetup(marm::singleStanceParameters(), s), s);
 }
 
 }  // namespace
@@ -116,9 +131,7 @@ BuiltProblem buildMarmSingleStance1g(const ProblemSettings& settings) {
 }
 
 std::vector<ReportRow> reportMarmSingleStance1g(const ocp::TrajectoryFile& file) {
-  marm::SingleStanceSettings s;
-  s.nodes = static_cast<int>(file.solution.times.size()) - 1;
-  return marm::singleStanceReport(marm::singleStanceSetup(marm::singleStanceParameters(), s), s, file.solution);
+  return marm::stanceReport(singleStance1gSpec(file), file.solution);
 }
 
 BuiltProblem buildMarmSingleStance0g(const ProblemSettings& settings) {
@@ -131,10 +144,7 @@ BuiltProblem buildMarmSingleStance0g(const ProblemSettings& settings) {
 }
 
 std::vector<ReportRow> reportMarmSingleStance0g(const ocp::TrajectoryFile& file) {
-  marm::ZeroGravitySettings z;
-  z.nodes = static_cast<int>(file.solution.times.size()) - 1;
-  return marm::zeroGravityReport(
-      marm::singleStanceSetup(marm::singleStanceParameters(), marm::zeroGravityStanceSettings(z)), z, file.solution);
+  return marm::stanceReport(singleStance0gSpec(file), file.solution);
 }
 
 BuiltProblem buildMarmDoubleStanceNoTile(const ProblemSettings& settings) {
@@ -144,37 +154,23 @@ BuiltProblem buildMarmDoubleStanceTile(const ProblemSettings& settings) {
   return buildMarmDoubleStance("marm-double-stance-tile", settings, true);
 }
 std::vector<ReportRow> reportMarmDoubleStanceNoTile(const ocp::TrajectoryFile& file) {
-  return reportMarmDoubleStance(file, false);
+  return marm::stanceReport(doubleStanceSpec(file, false), file.solution);
 }
 std::vector<ReportRow> reportMarmDoubleStanceTile(const ocp::TrajectoryFile& file) {
-  return reportMarmDoubleStance(file, true);
+  return marm::stanceReport(doubleStanceSpec(file, true), file.solution);
 }
 
 std::vector<ocp::PlotPanel> plotMarmSingleStance1g(const ocp::TrajectoryFile& file) {
-  marm::SingleStanceSettings s;
-  s.nodes = static_cast<int>(file.solution.times.size()) - 1;
-  return marm::stancePanels(
-      marm::singleStanceReportSpec(marm::singleStanceSetup(marm::singleStanceParameters(), s), s), file.solution);
+  return marm::stancePanels(singleStance1gSpec(file), file.solution);
 }
 std::vector<ocp::PlotPanel> plotMarmSingleStance0g(const ocp::TrajectoryFile& file) {
-  marm::ZeroGravitySettings z;
-  z.nodes = static_cast<int>(file.solution.times.size()) - 1;
-  return marm::stancePanels(
-      marm::zeroGravityReportSpec(
-          marm::singleStanceSetup(marm::singleStanceParameters(), marm::zeroGravityStanceSettings(z)), z),
-      file.solution);
-}
-std::vector<ocp::PlotPanel> plotMarmDoubleStance(const ocp::TrajectoryFile& file, bool tile) {
-  const marm::DoubleStanceSettings s =
-      doubleStanceSettings(static_cast<int>(file.solution.times.size()) - 1, tile);
-  return marm::stancePanels(
-      marm::doubleStanceReportSpec(marm::doubleStanceSetup(marm::singleStanceParameters(), s), s), file.solution);
+  return marm::stancePanels(singleStance0gSpec(file), file.solution);
 }
 std::vector<ocp::PlotPanel> plotMarmDoubleStanceNoTile(const ocp::TrajectoryFile& file) {
-  return plotMarmDoubleStance(file, false);
+  return marm::stancePanels(doubleStanceSpec(file, false), file.solution);
 }
 std::vector<ocp::PlotPanel> plotMarmDoubleStanceTile(const ocp::TrajectoryFile& file) {
-  return plotMarmDoubleStance(file, true);
+  return marm::stancePanels(doubleStanceSpec(file, true), file.solution);
 }
 
 }  // namespace marmot::problems::detail

@@ -125,6 +125,14 @@ Extremum maxOver(const std::vector<VecX<double>>& values, F f) {
   return best;
 }
 
+/// SIROM loads of a wrench (fx, fy, fz, mx, my, mz) in the interface frame: the report's rows and
+/// the plot's panels.
+double radialForce(const VecX<double>& w) { return std::hypot(w[0], w[1]); }
+double bendingMoment(const VecX<double>& w) { return std::hypot(w[3], w[4]); }
+
+/// Angle between the base's z axis and the world's, rad.
+double tiltOf(const SE3<double>& oMb) { return std::acos(std::clamp(oMb.R(2, 2), -1.0, 1.0)); }
+
 /// max(x, 0), but NaN for a NaN (std::max would drop it).
 double positivePart(double x) { return std::isnan(x) ? kNaN : std::max(x, 0.0); }
 
@@ -224,9 +232,9 @@ std::vector<ReportRow> stanceReport(const StanceReportSpec& spec, const ocp::Sol
     };
     maxRow("axial compression", limits.compression, "N", [](const VecX<double>& w) { return positivePart(-w[2]); });
     maxRow("axial tension", limits.tension, "N", [](const VecX<double>& w) { return positivePart(w[2]); });
-    maxRow("radial force", limits.radial, "N", [](const VecX<double>& w) { return std::hypot(w[0], w[1]); });
+    maxRow("radial force", limits.radial, "N", radialForce);
     maxRow("axial torque", limits.axial_torque, "N m", [](const VecX<double>& w) { return std::abs(w[5]); });
-    maxRow("bending moment", limits.bending, "N m", [](const VecX<double>& w) { return std::hypot(w[3], w[4]); });
+    maxRow("bending moment", limits.bending, "N m", bendingMoment);
   }
 
   // The nodes whose q forward kinematics cannot take: their kinematic figures are NaN (failing).
@@ -274,7 +282,7 @@ std::vector<ReportRow> stanceReport(const StanceReportSpec& spec, const ocp::Sol
     }
     forwardKinematics<double>(m, data, q[k]);
     const SE3<double> oMb = framePlacement<double>(m, data, pelvis);
-    tilt.offer(std::acos(std::clamp(oMb.R(2, 2), -1.0, 1.0)), k);
+    tilt.offer(tiltOf(oMb), k);
     swing_pose[k] = framePlacement<double>(m, data, swing);
     if (mid) lowest_mid.offer(swing_pose[k].p.z(), k);
   }
@@ -331,12 +339,10 @@ std::vector<ocp::PlotPanel> siromPanels(const ocp::Solution& trajectory, const s
     };
     panel("axial_force", "N", -limits.compression, limits.tension, "compression and tension limits",
           [](const VecX<double>& w) { return w[2]; });
-    panel("radial_force", "N", -kInf, limits.radial, "radial force limit",
-          [](const VecX<double>& w) { return std::hypot(w[0], w[1]); });
+    panel("radial_force", "N", -kInf, limits.radial, "radial force limit", radialForce);
     panel("axial_torque", "N m", -limits.axial_torque, limits.axial_torque, "axial torque limit",
           [](const VecX<double>& w) { return w[5]; });
-    panel("bending_moment", "N m", -kInf, limits.bending, "bending moment limit",
-          [](const VecX<double>& w) { return std::hypot(w[3], w[4]); });
+    panel("bending_moment", "N m", -kInf, limits.bending, "bending moment limit", bendingMoment);
   }
   return panels;
 }
@@ -370,7 +376,7 @@ std::vector<ocp::PlotPanel> stancePanels(const StanceReportSpec& spec, const ocp
     for (int p = 0; p < spec.collision->numPairs(); ++p) smallest = std::min(smallest, cd.distances[p].distance);
     distance.values.push_back(smallest);
     forwardKinematics<double>(m, data, q[k]);
-    tilt.values.push_back(std::acos(std::clamp(framePlacement<double>(m, data, pelvis).R(2, 2), -1.0, 1.0)) * 180 / M_PI);
+    tilt.values.push_back(tiltOf(framePlacement<double>(m, data, pelvis)) * 180 / M_PI);
   }
   distance.end_time = tilt.end_time = trajectory.times.empty() ? 0.0 : trajectory.times.back();
   panels.push_back(std::move(distance));
