@@ -13,8 +13,9 @@
 // general cost, so h is also bounded above by 2 (far from the optimum, never active): the cost is
 // then >= -2. The thrust is piecewise constant (COPS uses the trapezoidal rule on nodal thrusts).
 // COPS's guess is used: h = 1, v = t(1 - t), m linear from m0 to m_f, T = T_max/2 with t = k/N,
-// and final time 1 (COPS's step = 1/nh; the optimum is about 0.2). Quasi-Newton backends stop early
-// on this problem at some grids (see the report in tests/problems/test_solve.cpp).
+// and final time 1 (COPS's step = 1/nh; the optimum is about 0.2). From this guess NLopt's SLSQP
+// stops infeasible and reaches the optimum only after its backend's feasibility phase (see
+// tests/problems/test_solve.cpp).
 #include "builders.hpp"
 #include "marmot/dynamics/ode.hpp"
 

@@ -5,6 +5,14 @@
 // a gradient (for COBYLA, which never does, every objective evaluation). Options::max_iterations
 // caps that count (a forced stop reported as IterationLimit); NLopt's own maxeval is a looser
 // safety net on all evaluations.
+//
+// SLSQP from an infeasible start first runs a feasibility phase: bound-constrained L-BFGS on half
+// the squared row violations (a least-squares problem whose only constraints are the variable
+// bounds, so it is always well posed), then SLSQP from the point it reached. SQP steps need the
+// constraints' linearisation to be consistent with the bounds; far from feasibility it often is not
+// and NLopt's SLSQP then relaxes the constraints and follows the cost alone (Goddard from COPS's
+// guess: h(T) pushed to its upper bound 2 at a violation of 0.43). Ipopt's restoration phase and
+// SNOPT's feasible-point start answer the same problem. Each phase has max_iterations of its own.
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -59,6 +67,9 @@ struct Row {
 
 enum class StopReason { None, IterationLimit, TimeLimit, EvaluationError };
 
+/// What the objective callback minimises: the problem's cost, or the feasibility measure.
+enum class Phase { Feasibility, Optimality };
+
 /// Everything the C callbacks need.
 struct Context {
   Context(detail::FlatNlp& f, const Options& o, const AlgorithmChoice& a) : flat(f), options(o), algorithm(a) {}
@@ -74,7 +85,9 @@ struct Context {
   bool have_c = false, have_jac = false;
   std::vector<double> c, jac;
 
-  int iterations = 0;
+  Phase phase = Phase::Optimality;
+  int iterations = 0;        // all phases: the log's numbering and Result::iterations
+  int phase_iterations = 0;  // this phase's, against max_iterations
   VecX<double> last_logged_z;
   std::vector<IterationRecord> log;
   StopReason stop = StopReason::None;
@@ -100,6 +113,26 @@ struct Context {
     }
   }
 
+  /// Half the sum of the squared row violations, and its gradient J^T e if asked for.
+  double feasibilityMeasure(const double* z, double* grad) {
+    const int n = flat.numVariables();
+    update(z, grad != nullptr);
+    if (grad) std::fill(grad, grad + n, 0.0);
+    double measure = 0.0;
+    for (int r = 0; r < flat.numConstraints(); ++r) {
+      const double e = c[r] > flat.rowUpper()[r]   ? c[r] - flat.rowUpper()[r]
+                       : c[r] < flat.rowLower()[r] ? c[r] - flat.rowLower()[r]
+                                                   : 0.0;
+      if (e == 0.0) continue;
+      measure += 0.5 * e * e;
+      if (grad) {
+        const double* row = jac.data() + static_cast<std::size_t>(r) * n;
+        for (int j = 0; j < n; ++j) grad[j] += e * row[j];
+      }
+    }
+    return measure;
+  }
+
   double violationAt(const double* z) {
     update(z, false);
     double v = 0.0;
@@ -122,11 +155,13 @@ struct Context {
 double objectiveCallback(unsigned n, const double* z, double* grad, void* data) {
   auto& ctx = *static_cast<Context*>(data);
   try {
-    const double f = ctx.flat.objective(z, grad);
+    const bool feasibility = ctx.phase == Phase::Feasibility;
+    const double f = feasibility ? ctx.feasibilityMeasure(z, grad) : ctx.flat.objective(z, grad);
     if (grad != nullptr || !ctx.algorithm.uses_gradient) {
       IterationRecord rec;
       rec.iteration = ctx.iterations++;
-      rec.cost = f;
+      ++ctx.phase_iterations;
+      rec.cost = feasibility ? ctx.flat.objective(z, nullptr) : f;  // the log's cost is always the problem's
       rec.violation = ctx.violationAt(z);
       const Eigen::Map<const VecX<double>> zm(z, n);
       rec.step = ctx.last_logged_z.size() == zm.size() ? (zm - ctx.last_logged_z).norm() : 0.0;
@@ -134,7 +169,7 @@ double objectiveCallback(unsigned n, const double* z, double* grad, void* data) 
       rec.time_s = ctx.elapsed();
       ctx.log.push_back(rec);
       if (ctx.options.verbosity >= 1) printIteration(ctx.options.log ? *ctx.options.log : std::cout, rec);
-      if (ctx.iterations >= ctx.options.max_iterations) {
+      if (ctx.phase_iterations >= ctx.options.max_iterations) {
         ctx.stop = StopReason::IterationLimit;
         ctx.opt->force_stop();
       } else if (rec.time_s > ctx.options.max_time_s) {
@@ -195,6 +230,98 @@ std::string number(double v) {
   return buf;
 }
 
+/// optimize() with NLopt's exceptions as result codes; z is NLopt's last point, made finite (the
+/// last logged point instead of a non-finite one).
+nlopt::result optimizeFrom(Context& ctx, nlopt::opt& opt, std::vector<double>& z, std::string& thrown) {
+  nlopt::result code = nlopt::FAILURE;
+  double f = 0.0;
+  try {
+    code = opt.optimize(z, f);
+  } catch (const nlopt::roundoff_limited&) {
+    code = nlopt::ROUNDOFF_LIMITED;
+  } catch (const nlopt::forced_stop&) {
+    code = nlopt::FORCED_STOP;
+  } catch (const std::invalid_argument& e) {
+    code = nlopt::INVALID_ARGS;
+    thrown = e.what();
+  } catch (const std::bad_alloc&) {
+    code = nlopt::OUT_OF_MEMORY;
+  } catch (const std::runtime_error& e) {
+    code = nlopt::FAILURE;
+    thrown = e.what();
+  }
+  if (!std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); })) {
+    const auto n = static_cast<Eigen::Index>(z.size());
+    if (ctx.last_logged_z.size() == n) std::copy(ctx.last_logged_z.data(), ctx.last_logged_z.data() + n, z.begin());
+    else std::fill(z.begin(), z.end(), 0.0);
+  }
+  return code;
+}
+
+/// NLopt stopped by its own tests (or SLSQP's failure modes) at a point worth judging.
+bool endedAtAPoint(nlopt::result code) {
+  switch (code) {
+    case nlopt::SUCCESS:
+    case nlopt::STOPVAL_REACHED:
+    case nlopt::FTOL_REACHED:
+    case nlopt::XTOL_REACHED:
+    case nlopt::ROUNDOFF_LIMITED:
+    case nlopt::FAILURE: return true;
+    default: return false;
+  }
+}
+
+double safeViolation(Context& ctx, const std::vector<double>& z) {
+  try {
+    return ctx.violationAt(z.data());
+  } catch (const std::exception&) {
+    return HUGE_VAL;
+  }
+}
+
+struct FeasibilityPhase {
+  double start = 0.0, reached = HUGE_VAL;
+  int iterations = 0;
+  nlopt::result code = nlopt::FAILURE;
+  std::string describe() const {
+    return "feasibility phase from the start point (L-BFGS on the squared row violations within the bounds): "
+           "violation " +
+           number(start) + " -> " + number(reached) + " in " + std::to_string(iterations) + " iterations (" +
+           marmot::solvers::describe(code) + ")";
+  }
+};
+
+/// Minimises half the squared row violations within the variable bounds from z (updated in place).
+FeasibilityPhase runFeasibilityPhase(Context& ctx, const std::vector<double>& lb, const std::vector<double>& ub,
+                                     std::vector<double>& z) {
+  const Options& options = ctx.options;
+  FeasibilityPhase out;
+  out.start = safeViolation(ctx, z);
+  nlopt::opt phase(nlopt::LD_LBFGS, static_cast<unsigned>(z.size()));
+  phase.set_lower_bounds(lb);
+  phase.set_upper_bounds(ub);
+  phase.set_min_objective(objectiveCallback, &ctx);
+  // Aim a hundred times inside the tolerance, so that SLSQP starts with room to move.
+  const double target = 1e-2 * options.constraint_tolerance;
+  phase.set_stopval(0.5 * target * target);
+  phase.set_ftol_rel(options.cost_tolerance);
+  phase.set_xtol_rel(options.step_tolerance);
+  phase.set_maxeval(20 * options.max_iterations + 100);
+  phase.set_maxtime(options.max_time_s);
+
+  ctx.phase = Phase::Feasibility;
+  ctx.phase_iterations = 0;
+  ctx.opt = &phase;
+  std::string ignored;
+  out.code = optimizeFrom(ctx, phase, z, ignored);
+  out.iterations = ctx.phase_iterations;
+  ctx.phase = Phase::Optimality;
+  ctx.phase_iterations = 0;
+  if (ctx.stop == StopReason::IterationLimit) ctx.stop = StopReason::None;  // the next phase has its own
+  out.reached = safeViolation(ctx, z);
+  return out;
+}
+
 class NloptSolver final : public Solver {
  public:
   explicit NloptSolver(const AlgorithmChoice& a) : algorithm_(a) {}
@@ -253,29 +380,30 @@ class NloptSolver final : public Solver {
       opt.set_local_optimizer(local);
     }
 
-    std::vector<double> z(n, 0.0);
-    double f = 0.0;
-    nlopt::result code = nlopt::FAILURE;
-    std::string thrown;
-    try {
-      code = opt.optimize(z, f);
-    } catch (const nlopt::roundoff_limited&) {
-      code = nlopt::ROUNDOFF_LIMITED;
-    } catch (const nlopt::forced_stop&) {
-      code = nlopt::FORCED_STOP;
-    } catch (const std::invalid_argument& e) {
-      code = nlopt::INVALID_ARGS;
-      thrown = e.what();
-    } catch (const std::bad_alloc&) {
-      code = nlopt::OUT_OF_MEMORY;
-    } catch (const std::runtime_error& e) {
-      code = nlopt::FAILURE;
-      thrown = e.what();
-    }
-    if (!std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); })) {
-      // Keep the last point that was logged rather than a non-finite one.
-      if (ctx.last_logged_z.size() == n) std::copy(ctx.last_logged_z.data(), ctx.last_logged_z.data() + n, z.begin());
-      else std::fill(z.begin(), z.end(), 0.0);
+    std::vector<double> z(n, 0.0);  // the flat view's origin: the start point
+    std::string thrown, restoration;
+    nlopt::result code = optimizeFrom(ctx, opt, z, thrown);
+    bool restoration_failed = false;
+    if (alg.algorithm == nlopt::LD_SLSQP && ctx.stop == StopReason::None && endedAtAPoint(code)) {
+      const double stopped_at = safeViolation(ctx, z);
+      if (stopped_at > options.constraint_tolerance) {
+        // SLSQP stopped infeasible: restore feasibility from the start point and run it again.
+        std::vector<double> restored(n, 0.0);
+        const FeasibilityPhase phase = runFeasibilityPhase(ctx, lb, ub, restored);
+        restoration = "SLSQP stopped at violation " + number(stopped_at) + " (" + describe(code) + "); " +
+                      phase.describe() + "; ";
+        if (ctx.stop != StopReason::None) {
+          code = nlopt::FORCED_STOP;  // the time limit, or an evaluation failed, in the feasibility phase
+        } else if (phase.reached <= options.constraint_tolerance) {
+          restoration += "SLSQP again from there: ";
+          z = restored;
+          ctx.opt = &opt;
+          code = optimizeFrom(ctx, opt, z, thrown);
+        } else {
+          restoration_failed = true;
+          if (phase.reached < stopped_at) z = restored;  // the least violated point
+        }
+      }
     }
     x = flat.point(z.data());
 
@@ -287,6 +415,7 @@ class NloptSolver final : public Solver {
     }
     const bool feasible = violation <= options.constraint_tolerance;
     std::string reason = describe(code);
+    if (restoration_failed) code = nlopt::FAILURE;  // reported as NotConverged with the violation
     switch (code) {
       case nlopt::SUCCESS:
       case nlopt::STOPVAL_REACHED:
@@ -345,7 +474,12 @@ class NloptSolver final : public Solver {
     const auto& counts = flat.counts();
     result.iterations = ctx.iterations;
     result.log = std::move(ctx.log);
-    result.message = "NLopt " + std::string(alg.name) + ": " + reason + "; " + std::to_string(counts.objective) +
+    if (restoration_failed) {
+      reason = "the feasibility phase could not meet the constraints: they may be infeasible (violation " +
+               number(violation) + " at the returned point)";
+    }
+    result.message = "NLopt " + std::string(alg.name) + ": " + restoration + reason + "; " +
+                     std::to_string(counts.objective) +
                      " objective evaluations (" + std::to_string(counts.gradient) + " with gradient), " +
                      std::to_string(counts.jacobian) + " constraint Jacobians; an iteration is an objective " +
                      (alg.uses_gradient ? "evaluation with gradient" : "evaluation") +

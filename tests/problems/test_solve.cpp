@@ -35,25 +35,12 @@ bool knownFailure(const SolveCase& c) {
       // gave the Newton phase their curvature) to the same cheaper local optimum as rk4: 58.22496,
       // error 1.04e-2 (was: time limit after 7 outer iterations, cost 49.59).
       {"cart-pole", "ceres", "cvodes"},
-      // Time limit (300 s, 51 outer iterations): h(T) = 1.0128352 (error 5.2e-6), violation 9.4e-9,
-      // the stop test not holding (with the cubic line search before 2026-12-18: 55 outer,
-      // h(T) = 1.012418; in 600 s its locked bound set changed at every outer iteration). With rk4 the
-      // same backend converges (h(T) = 1.0128369, 69 outer iterations, 8.8 s) since the bound passes
-      // and the penalty growth of 3 (it was "infeasible", h = 1.336, the penalties at their cap).
+      // Converges, but too slowly for this suite's 300 s limit on a CI machine: 254 s, 65 outer /
+      // 13175 Ceres iterations, h(T) = 1.0128369 (error 6.9e-6), violation 3.0e-8 (measured
+      // 2026-12-22 with marmot solve goddard --solver ceres --integrator cvodes). Before the CVODES
+      // defects kept their curvature: the time limit at 51 outer iterations. With rk4 the same
+      // backend converges in 8.8 s (69 outer iterations).
       {"goddard", "ceres", "cvodes"},
-      // SLSQP: 2-4 iterations, violation 0.43 (rk4) / 0.048 (cvodes) from COPS's guess (violation
-      // 0.41 at the start, never reduced): NLopt's "more than iter SQP iterations" failure (SLSQP
-      // modes 3/4/9: LSQ subproblem iteration limit or incompatible linearised constraints) or an
-      // ftol stop on a repeated point at an infeasible iterate. Row scaling by the Jacobian at the
-      // start and a restart from the returned point were tried and did not help.
-      // Tried (2026-12-17, not kept): a physical guess, full thrust until m = m_f then coasting to the
-      // apex (t = 0.18736, h = 1.01251) simulated on the grid. Ipopt rk4 then needs 25 iterations
-      // (not 481), Ipopt CVODES converges from a 0.2 final-time guess (113 its) but not from the apex
-      // time (iteration limit), Ceres stays infeasible, and SLSQP stops after 4-9 iterations on an
-      // ftol stop at the guess (h = 1.01251, inside the 1e-3 tolerance without solving): the guess
-      // would make this test unable to fail, so COPS's guess stays.
-      {"goddard", "nlopt", "rk4"},
-      {"goddard", "nlopt", "cvodes"},
   };
   for (const auto& k : known)
     if (k[0] == c.problem && k[1] == c.solver && k[2] == c.integrator) return true;
@@ -169,6 +156,24 @@ TEST(IpoptWithArkode, ReachesTheReferencesInNewtonsIterations) {
     EXPECT_LE(built.reference->error(measured), built.reference->tolerance) << problem << ": " << measured;
     EXPECT_LE(r.iterations, 40) << problem;
   }
+}
+
+// From COPS's guess (violation 0.41) NLopt's SLSQP finds the linearised constraints inconsistent
+// with the bounds, relaxes them and follows the cost: it stops with h(T) at its upper bound 2 and a
+// violation of 0.43. The backend then minimises the squared violations within the bounds from the
+// guess (L-BFGS, measured: 369 iterations to 9.5e-9) and runs SLSQP again from there, which reaches
+// COPS's optimum (the AllBackends cases above check the figure).
+TEST(NloptOnGoddard, RestoresFeasibilityWhenSlsqpStopsInfeasible) {
+  if (!has("nlopt")) GTEST_SKIP() << "this build has no NLopt backend";
+  const BuiltProblem built = findProblem("goddard").build({40, "rk4"});
+  const solvers::Result r = solvers::makeSolver("nlopt")->solve(*built.problem, solvers::Options{});
+  ASSERT_EQ(r.status, solvers::Status::Converged) << r.message;
+  EXPECT_NE(r.message.find("SLSQP stopped at violation 0.43"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("SLSQP again from there"), std::string::npos) << r.message;
+  EXPECT_NEAR(built.quantity("final_height", r.solution), 1.01283, 1e-3);
+  // The log runs through both SLSQP attempts and the feasibility phase, numbered on.
+  ASSERT_EQ(static_cast<int>(r.log.size()), r.iterations);
+  for (std::size_t i = 0; i < r.log.size(); ++i) EXPECT_EQ(r.log[i].iteration, static_cast<int>(i));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllBackends, SolveNamedProblem, ::testing::ValuesIn(solveCases(false)), caseName);

@@ -109,8 +109,12 @@ TEST(NloptBackend, InfeasibleMinimumTimeIsNotReportedConverged) {
   report("infeasible minimum time (T <= 1.5)", r);
   EXPECT_NE(r.status, Status::Converged) << r.message;
   EXPECT_FALSE(r.usable());
-  // The best the solver found still misses the target: the violation is reported.
+  // The best the solver found still misses the target: the violation is reported. SLSQP stops at
+  // 0.44; the feasibility phase (minimising the squared violations within the bounds) gets to 0.018
+  // and no further, so that least violated point is the one returned, with the reason.
   EXPECT_GT(r.max_violation, 1e-3);
+  EXPECT_NE(r.message.find("feasibility phase"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("may be infeasible"), std::string::npos) << r.message;
   EXPECT_LE(r.solution["final_time"][0][0], 1.5 + 1e-12);
 }
 
@@ -226,3 +230,4 @@ TEST(NloptBackend, IsReachableThroughTheRegistry) {
 
 }  // namespace
 }  // namespace marmot::solvers
+
