@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 
 #include "marmot/problems/problem_spec.hpp"
@@ -24,7 +23,11 @@ struct SolveCase {
 /// cart-pole/ceres, a lower local optimum than the reference) and stay strict: when a backend is
 /// fixed, delete its line here.
 bool knownFailure(const SolveCase& c) {
-  static const std::vector<std::array<std::string, 3>> known = {
+  struct Known {
+    std::string problem, solver, integrator;
+    int nodes = 0;  // 0: every grid
+  };
+  static const std::vector<Known> known = {
       // Converged to a different, cheaper local optimum: 58.22550 (Ipopt warm-started from it stays
       // at 58.22552 with violation 9e-12), 1.04 % below Kelly's 58.8392 (Ipopt: 58.82970). It is a
       // real swing, not an artefact: MuJoCo shooting from its nodes lands on the next ones to RK4's
@@ -39,11 +42,13 @@ bool knownFailure(const SolveCase& c) {
       // 13175 Ceres iterations, h(T) = 1.0128369 (error 6.9e-6), violation 3.0e-8 (measured
       // 2026-12-22 with marmot solve goddard --solver ceres --integrator cvodes). Before the CVODES
       // defects kept their curvature: the time limit at 51 outer iterations. With rk4 the same
-      // backend converges in 8.8 s (69 outer iterations).
-      {"goddard", "ceres", "cvodes"},
+      // backend converges in 8.8 s (69 outer iterations). At N = 50 (below) it converges in 69 s.
+      {"goddard", "ceres", "cvodes", 100},
   };
-  for (const auto& k : known)
-    if (k[0] == c.problem && k[1] == c.solver && k[2] == c.integrator) return true;
+  for (const Known& k : known)
+    if (k.problem == c.problem && k.solver == c.solver && k.integrator == c.integrator &&
+        (k.nodes == 0 || k.nodes == c.nodes))
+      return true;
   return false;
 }
 
@@ -63,6 +68,10 @@ std::vector<SolveCase> allSolveCases() {
       cases.push_back({"goddard", solver, integrator, 100});
       cases.push_back({"min-time-infeasible", solver, integrator, 50});
     }
+    // Ceres with CVODES on Goddard at N = 100 outlasts the 300 s limit on a CI machine (known
+    // failures): the same solve on half the grid, 69 s (measured: 20 outer / 6309 Ceres iterations,
+    // h(T) = 1.0128366).
+    if (integrator == "cvodes" && has("ceres")) cases.push_back({"goddard", "ceres", integrator, 50});
     if (has("nlopt")) {  // SLSQP: dense quasi-Newton, kept to a few hundred variables
       cases.push_back({"double-integrator", "nlopt", integrator, 20});
       cases.push_back({"min-time-double-integrator", "nlopt", integrator, 20});
