@@ -84,10 +84,10 @@ struct ProblemSpec {
   /// dynamics (quasi-static), which refuses every integrator name.
   std::string default_integrator = "rk4";
   /// The problem's own figures of a solved trajectory (marmot report); null: none beyond ranges.
-  std::function<std::vector<ReportRow>(const ocp::TrajectoryFile&)> report;
+  std::function<std::vector<ReportRow>(const ocp::TrajectoryFile&)> report = nullptr;
   /// The problem's own quantities over time against their limits (marmot plot draws them after the
   /// columns; MARM: the SIROM loads); null: none.
-  std::function<std::vector<ocp::PlotPanel>(const ocp::TrajectoryFile&)> plot;
+  std::function<std::vector<ocp::PlotPanel>(const ocp::TrajectoryFile&)> plot = nullptr;
 
   /// builder(settings), with nodes = default_nodes when settings.nodes == 0 and the default
   /// integrator when settings.integrator is empty.
