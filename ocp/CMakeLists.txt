@@ -6,6 +6,7 @@ marmot_add_library(ocp
     src/derivative_check.cpp
     src/dynamics_defect.cpp
     src/nodes.cpp
+    src/path_bounds.cpp
     src/problem.cpp
     src/resample.cpp
     src/solution.cpp

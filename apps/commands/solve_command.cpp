@@ -18,6 +18,7 @@
 #include "common/atomic_file.hpp"
 #include "common/json_output.hpp"
 #include "common/usage_error.hpp"
+#include "marmot/ocp/path_bounds.hpp"
 #include "marmot/ocp/trajectory_io.hpp"
 #include "marmot/ocp/trajectory_mat.hpp"
 #include "marmot/problems/problem_spec.hpp"
@@ -95,6 +96,12 @@ void runSolve(const SolveRequest& req) {
     if (result.status == solvers::Status::InvalidProblem)
       throw std::runtime_error("no trajectory to write to '" + target + "': " + result.message);
     const ocp::Solution trajectory = built.trajectory ? built.trajectory(result.solution) : result.solution;
+    // The problem's path bounds on the columns the trajectory keeps (a problem's trajectory hook
+    // may rename or drop variables).
+    const std::vector<ocp::TrajectoryColumn> columns = ocp::trajectoryColumns(trajectory, meta);
+    for (const auto& [name, bound] : ocp::pathBounds(*built.problem))
+      if (std::any_of(columns.begin(), columns.end(), [&](const auto& c) { return c.name == name; }))
+        meta.bounds[name] = bound;
     if (!req.out.empty()) {
       ocp::writeTrajectory(req.out, trajectory, meta);
       if (!built.urdf.empty()) writeFileAtomically(req.out + ".urdf", built.urdf);

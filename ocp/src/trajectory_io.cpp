@@ -267,6 +267,26 @@ Sidecar readSidecar(const std::string& path) {
                    " is (a reader would take either's values)");
     s.columns.push_back(std::move(col));
   }
+  if (j.contains("bounds")) {  // optional: files from before bounds were stored have none
+    const json& bounds = j.at("bounds");
+    if (!bounds.is_object()) throw fail("sidecar key 'bounds' is not an object");
+    for (const auto& [name, b] : bounds.items()) {
+      const std::string where = "sidecar bound of '" + name + "'";
+      const bool known = std::any_of(s.columns.begin() + 1, s.columns.end(),
+                                     [&](const TrajectoryColumn& c) { return c.name == name; });
+      if (!known) throw fail(where + ": no such column");
+      auto side = [&](const json& v, double none) {
+        if (v.is_null()) return none;
+        if (!v.is_number()) throw fail(where + " is not [lower, upper] of numbers or null");
+        return v.get<double>();
+      };
+      if (!b.is_array() || b.size() != 2) throw fail(where + " is not [lower, upper]");
+      const ColumnBound bound{side(b[0], -std::numeric_limits<double>::infinity()),
+                              side(b[1], std::numeric_limits<double>::infinity())};
+      if (!(bound.lower <= bound.upper)) throw fail(where + " has lower > upper");
+      s.metadata.bounds[name] = bound;
+    }
+  }
   return s;
 }
 
@@ -328,6 +348,14 @@ void writeTrajectory(const std::string& path, const Solution& s, const Trajector
     for (std::size_t j = 0; j < i; ++j)
       if (columns[i].name == columns[j].name)
         throw std::invalid_argument("writeTrajectory: two columns are named '" + columns[i].name + "'");
+  for (const auto& [name, b] : metadata.bounds) {
+    const bool known =
+        std::any_of(columns.begin() + 1, columns.end(), [&](const TrajectoryColumn& c) { return c.name == name; });
+    if (!known) throw std::invalid_argument("writeTrajectory: a bound names '" + name + "', not a column of the solution");
+    if (std::isnan(b.lower) || std::isnan(b.upper) || b.lower > b.upper)
+      throw std::invalid_argument("writeTrajectory: the bound of '" + name + "' is [" + formatNumber(b.lower) + ", " +
+                                  formatNumber(b.upper) + "] (NaN or lower > upper)");
+  }
 
   // --- CSV ---
   std::string csv;
@@ -356,6 +384,8 @@ void writeTrajectory(const std::string& path, const Solution& s, const Trajector
   for (const auto& [k, v] : metadata.units) units[k] = v;
   json outputs = json::object();
   for (const auto& [k, v] : metadata.outputs) outputs[k] = numberOrNull(v);
+  json bounds = json::object();  // an infinite side is null
+  for (const auto& [k, b] : metadata.bounds) bounds[k] = json::array({numberOrNull(b.lower), numberOrNull(b.upper)});
   const json sidecar = {{"format", kFormat},
                         {"version", kVersion},
                         {"csv", std::filesystem::path(path).filename().string()},
@@ -372,6 +402,7 @@ void writeTrajectory(const std::string& path, const Solution& s, const Trajector
                         {"nodes", N},
                         {"outputs", outputs},
                         {"units", units},
+                        {"bounds", bounds},
                         {"columns", cols}};
 
   // Both temporary files first, then the renames, the CSV's first: if it fails (the name is taken

@@ -282,6 +282,11 @@ std::vector<PlotPanel> trajectoryPanels(const TrajectoryFile& file, const PlotOp
       p.values.push_back(values[k][static_cast<Eigen::Index>(c)]);
     }
     if (options.model) applyLimits(*options.model, var, component, p);
+    // The robot's limit first (what the hardware takes); the problem's own bound where it has none.
+    if (const auto it = file.metadata.bounds.find(p.column); p.limit.empty() && it != file.metadata.bounds.end()) {
+      p.lower = it->second.lower, p.upper = it->second.upper;
+      p.limit = "bounds of the problem on '" + p.column + "'";
+    }
     countOutside(p);
     panels.push_back(std::move(p));
   }

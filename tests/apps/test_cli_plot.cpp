@@ -90,6 +90,27 @@ TEST(CliPlot, DrawsTheLimitsOfTheUrdfAndNamesTheNodesBeyondThem) {
   EXPECT_EQ(f.entries(), (std::vector<std::string>{"arm.csv", "arm.csv.json", "arm.svg"})) << "no temporary file left";
 }
 
+// `marmot solve --out` stores the problem's path bounds in the sidecar; the plot draws them for a
+// problem without a robot: the minimum-time double integrator's |u| <= 1 (its bang-bang answer sits
+// on them, not beyond).
+TEST(CliPlot, DrawsTheBoundsOfTheProblemThatSolveStored) {
+  Folder f;
+  const std::string traj = f.file("mt.csv");
+  test::CliResult run = runMarmot({"solve", "min-time-double-integrator", "--out", traj});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json sidecar = json::parse(slurp(traj + ".json"));
+  EXPECT_EQ(sidecar.at("bounds"), json::parse(R"({"u.acc": [-1.0, 1.0]})"));
+  run = runMarmot({"plot", traj, "--out", f.file("mt.svg")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json doc = json::parse(run.out);
+  EXPECT_TRUE(doc.at("urdf").is_null());
+  EXPECT_EQ(doc.at("limited"), json::parse(R"(["u.acc"])"));
+  EXPECT_TRUE(doc.at("outside").empty());
+  const std::string svg = slurp(f.file("mt.svg"));
+  EXPECT_NE(svg.find("class=\"limit\" data-value=\"1\""), std::string::npos);
+  EXPECT_NE(svg.find("class=\"limit\" data-value=\"-1\""), std::string::npos);
+}
+
 TEST(CliPlot, FindsTheRobotBesideTheTrajectoryUnlessToldNot) {
   Folder f;
   const std::string traj = writeArmTrajectory(f, "arm.csv");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -107,6 +108,35 @@ TEST(TrajectoryPlot, LimitsComeFromTheModelByColumnRole) {
   EXPECT_EQ(th.limit, "effort limit of 'hinge'");
   EXPECT_EQ(panel(panels, "tau.spinner").outside, 1);
   EXPECT_TRUE(panel(panels, "gain.k").limit.empty()) << "a parameter is no joint coordinate";
+}
+
+// The sidecar's bounds (a problem's own, ocp::pathBounds) fill in where the model has no limit; where
+// it has one (the hinge's position), the robot's limit is drawn. Without a model they are all drawn.
+TEST(TrajectoryPlot, TheProblemsBoundsFillInWhereTheModelHasNoLimit) {
+  TrajectoryFile f = sample();
+  f.metadata.bounds = {{"q.hinge", {-1.0, 0.65}},                                          // the model's wins
+                       {"q.spinner", {-std::numeric_limits<double>::infinity(), 8.0}},     // continuous joint
+                       {"gain.k", {0.5, 4.5}}};                                            // no joint at all
+  const Model model = buildModelFromUrdfString(kUrdf);
+  const auto with_model = trajectoryPanels(f, {{}, &model});
+  EXPECT_EQ(panel(with_model, "q.hinge").upper, 0.5);
+  EXPECT_EQ(panel(with_model, "q.hinge").limit, "position limits of 'hinge'");
+  const PlotPanel& spin = panel(with_model, "q.spinner");
+  EXPECT_EQ(spin.limit, "bounds of the problem on 'q.spinner'");
+  EXPECT_TRUE(std::isinf(spin.lower) && spin.lower < 0);
+  EXPECT_EQ(spin.upper, 8.0);
+  EXPECT_EQ(spin.outside, 1);  // 9 at the last node
+  EXPECT_EQ(spin.first_outside, 4);
+  const PlotPanel& gain = panel(with_model, "gain.k");
+  EXPECT_EQ(gain.lower, 0.5);
+  EXPECT_EQ(gain.outside, 1);  // 5 > 4.5; the NaN is a gap, not outside
+  EXPECT_EQ(gain.first_outside, 4);
+
+  const auto without = trajectoryPanels(f, {});
+  EXPECT_EQ(panel(without, "q.hinge").upper, 0.65);
+  EXPECT_EQ(panel(without, "q.hinge").outside, 1);  // 0.7 only
+  EXPECT_EQ(panel(without, "q.hinge").limit, "bounds of the problem on 'q.hinge'");
+  EXPECT_TRUE(panel(without, "v.hinge").limit.empty());
 }
 
 TEST(TrajectoryPlot, OnlyPicksVariablesAndColumnsInItsOrder) {

@@ -3,12 +3,16 @@
 // unwritable place gives an error naming the file); corrupt files are refused one by one with an
 // error naming the file, line and column.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -71,6 +75,7 @@ TrajectoryMetadata sampleMetadata() {
   m.time_s = 0.0123;
   m.units = {{"time", "s"}, {"x.pos", "m"}, {"x.vel", "m/s"}, {"final_time", "s"}};
   m.outputs = {{"final_time", 4.0 / 3.0}, {"peak", 1e-7}};
+  m.bounds = {{"x.pos", {-1.0 / 3.0, 0.75}}, {"u.acc", {-std::numeric_limits<double>::infinity(), 2.0}}};
   return m;
 }
 
@@ -115,6 +120,11 @@ TEST(TrajectoryIo, RoundTripKeepsEveryValueBitForBit) {
   EXPECT_EQ(f.metadata.time_s, m.time_s);
   EXPECT_EQ(f.metadata.units, m.units);
   EXPECT_EQ(f.metadata.outputs, m.outputs);
+  ASSERT_EQ(f.metadata.bounds.size(), 2u);
+  EXPECT_EQ(f.metadata.bounds.at("x.pos").lower, -1.0 / 3.0);
+  EXPECT_EQ(f.metadata.bounds.at("x.pos").upper, 0.75);
+  EXPECT_EQ(f.metadata.bounds.at("u.acc").lower, -std::numeric_limits<double>::infinity());  // null in the file
+  EXPECT_EQ(f.metadata.bounds.at("u.acc").upper, 2.0);
   EXPECT_EQ(r.cost, m.cost);
   ASSERT_EQ(f.columns.size(), 6u);
   EXPECT_EQ(f.columns[1].name, "x.pos");
@@ -362,6 +372,18 @@ TEST(TrajectoryIo, RefusesSolutionsTheFormatCannotHold) {
   s = sampleSolution();
   s.values[0][2] = VecX<double>::Zero(3);
   EXPECT_THROW(writeTrajectory(dir.file("c.csv"), s, sampleMetadata()), std::invalid_argument);
+  // Bounds on a column the solution lacks, with lower > upper, or NaN.
+  for (const auto& [column, bound] : std::vector<std::pair<std::string, ColumnBound>>{
+           {"x.acc", {0.0, 1.0}}, {"x.vel", {1.0, 0.5}}, {"x.vel", {std::nan(""), 1.0}}}) {
+    TrajectoryMetadata m = sampleMetadata();
+    m.bounds[column] = bound;
+    try {
+      writeTrajectory(dir.file("d.csv"), sampleSolution(), m);
+      ADD_FAILURE() << "wrote a bound on " << column;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + column + "'"), std::string::npos) << e.what();
+    }
+  }
   EXPECT_TRUE(dir.entries().empty());
 }
 
@@ -418,6 +440,26 @@ class CorruptTrajectory : public ::testing::Test {
 };
 
 TEST_F(CorruptTrajectory, TheUntouchedPairReads) { EXPECT_NO_THROW(readTrajectory(path)); }
+// Bounds are optional (files from before them have none) and, when present, checked.
+TEST_F(CorruptTrajectory, SidecarWithoutBoundsReadsWithNone) {
+  nlohmann::json j = nlohmann::json::parse(sidecar);
+  j.erase("bounds");
+  spit(path + ".json", j.dump(2));
+  EXPECT_TRUE(readTrajectory(path).metadata.bounds.empty());
+}
+TEST_F(CorruptTrajectory, SidecarBoundsThatAreNot) {
+  for (const auto& [bound, words] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"x.pos": [1, 0]})", "bound of 'x.pos' has lower > upper"},
+           {R"({"x.pos": [0]})", "bound of 'x.pos' is not [lower, upper]"},
+           {R"({"x.pos": [0, "1"]})", "bound of 'x.pos' is not [lower, upper] of numbers or null"},
+           {R"({"x.acc": [0, 1]})", "bound of 'x.acc': no such column"},
+           {R"([0, 1])", "'bounds' is not an object"}}) {
+    nlohmann::json j = nlohmann::json::parse(sidecar);
+    j["bounds"] = nlohmann::json::parse(bound);
+    spit(path + ".json", j.dump(2));
+    expectRefused(path + ".json", 0, 0, words);
+  }
+}
 TEST_F(CorruptTrajectory, MissingCsv) {
   fs::remove(path);
   expectRefused(path, 0, 0, "does not exist");

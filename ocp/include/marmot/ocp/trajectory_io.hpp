@@ -9,6 +9,7 @@
 //   marmot::ocp::writeTrajectory("swing.csv", result.solution, meta);   // swing.csv + swing.csv.json
 //   marmot::ocp::TrajectoryFile f = marmot::ocp::readTrajectory("swing.csv");
 
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,12 @@
 #include "marmot/ocp/solution.hpp"
 
 namespace marmot::ocp {
+
+/// A bound on one column; an infinite side is none.
+struct ColumnBound {
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+};
 
 /// What produced a trajectory; written to the sidecar and read back.
 struct TrajectoryMetadata {
@@ -34,6 +41,9 @@ struct TrajectoryMetadata {
   std::map<std::string, std::string> units;
   /// Named scalar results (final_time, final_height...), in order.
   std::vector<std::pair<std::string, double>> outputs;
+  /// The problem's bounds by column name, those holding on every node (ocp::pathBounds). Files
+  /// written before bounds were stored read back with none.
+  std::map<std::string, ColumnBound> bounds;
 };
 
 /// One CSV column: "time", or `variable.component`.
@@ -67,7 +77,8 @@ std::vector<TrajectoryColumn> trajectoryColumns(const Solution& s, const Traject
 
 /// Writes `path` (CSV) and `path + ".json"` (sidecar). Throws std::invalid_argument for a solution
 /// that cannot be written as described (a name with a comma, quote or line break; a column name
-/// used twice; values of the wrong size or on the wrong number of nodes) and std::runtime_error
+/// used twice; values of the wrong size or on the wrong number of nodes; a bound on a column the
+/// solution does not have, or with lower > upper or NaN) and std::runtime_error
 /// naming the file when the directory cannot be written; a failed write leaves no temporary file
 /// and leaves an existing file of that name untouched.
 void writeTrajectory(const std::string& path, const Solution& s, const TrajectoryMetadata& metadata);
@@ -77,7 +88,8 @@ void writeTrajectory(const std::string& path, const Solution& s, const Trajector
 /// JSON, a header that differs from the sidecar's columns, a row with the wrong number of fields, a
 /// non-numeric or empty entry (except inputs on the last node), non-increasing times, a single whose
 /// value changes between rows, a row count that is not the sidecar's nodes + 1, a CSV whose checksum
-/// is not the sidecar's (one of the pair was replaced).
+/// is not the sidecar's (one of the pair was replaced), a bound that is not [lower, upper] (numbers
+/// or null) with lower <= upper on a column of the file.
 TrajectoryFile readTrajectory(const std::string& path);
 
 }  // namespace marmot::ocp

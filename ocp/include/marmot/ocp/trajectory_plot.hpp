@@ -10,7 +10,9 @@
 // Limits come from the model, matched by the executor's column roles (executor/trajectory_csv):
 // q.<name> against [lower_position, upper_position] of configuration coordinate <name>; v.<name>
 // against ±velocity_limit and tau.<name> or effort.<name> against ±effort_limit of velocity
-// coordinate <name>. Infinite limits (a continuous joint, the free-flyer) draw no line.
+// coordinate <name>. Infinite limits (a continuous joint, the free-flyer) draw no line. A column the
+// model gives no limit takes the problem's bounds from the sidecar (TrajectoryMetadata::bounds: the
+// cart-pole's |x| <= 2 m), if any.
 //
 // Drawing: states, parameters and derived quantities are polylines through their nodes; inputs are
 // piecewise constant on [t_k, t_k+1) (as the transcription holds them) and drawn as steps; a value
@@ -45,7 +47,7 @@ struct PlotOptions {
   /// Variable names ("tau") or column names ("tau.knee") to draw, in this order; empty: every
   /// column but time and the singles, in the file's order.
   std::vector<std::string> only;
-  /// Where limits come from; null: no limits.
+  /// Where the robot's limits come from; null: none (the sidecar's bounds are still drawn).
   const Model* model = nullptr;
   /// Quantities computed from the trajectory elsewhere, with their own limits (a problem's: MARM's
   /// SIROM loads, problems::ProblemSpec::plot): drawn after the columns; `only` names one by its
