@@ -6,13 +6,16 @@
 // caps that count (a forced stop reported as IterationLimit); NLopt's own maxeval is a looser
 // safety net on all evaluations.
 //
-// SLSQP from an infeasible start first runs a feasibility phase: bound-constrained L-BFGS on half
-// the squared row violations (a least-squares problem whose only constraints are the variable
-// bounds, so it is always well posed), then SLSQP from the point it reached. SQP steps need the
-// constraints' linearisation to be consistent with the bounds; far from feasibility it often is not
-// and NLopt's SLSQP then relaxes the constraints and follows the cost alone (Goddard from COPS's
-// guess: h(T) pushed to its upper bound 2 at a violation of 0.43). Ipopt's restoration phase and
-// SNOPT's feasible-point start answer the same problem. Each phase has max_iterations of its own.
+// When SLSQP stops at an infeasible point, a feasibility phase runs from the start point:
+// bound-constrained L-BFGS on half the squared row violations (a least-squares problem whose only
+// constraints are the variable bounds, so it is always well posed), then SLSQP again from the point
+// it reached. SQP steps need the constraints' linearisation to be consistent with the bounds; far
+// from feasibility it often is not, and NLopt's SLSQP then relaxes the constraints and follows the
+// cost alone (Goddard from COPS's guess: h(T) pushed to its upper bound 2 at a violation of 0.43).
+// Ipopt's restoration phase and SNOPT's feasible-point start answer the same problem. It is a
+// fallback, not a first step: L-BFGS is slow on least squares, and SLSQP alone solves most problems
+// from infeasible starts. Each of the three runs has max_iterations of its own. When the phase
+// cannot meet the constraints, the least violated point is returned as NotConverged.
 #include <nlopt.hpp>
 
 #include <algorithm>
