@@ -28,6 +28,11 @@ std::string sidecarPath(const std::string& path) { return path + ".json"; }
 
 using detail::formatNumber;
 
+/// Whether one of `columns` but time is named `name` (a bound must name one).
+bool namesAColumn(const std::vector<TrajectoryColumn>& columns, const std::string& name) {
+  return std::any_of(columns.begin() + 1, columns.end(), [&](const TrajectoryColumn& c) { return c.name == name; });
+}
+
 /// JSON has no NaN or infinity: those become null.
 json numberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -272,9 +277,7 @@ Sidecar readSidecar(const std::string& path) {
     if (!bounds.is_object()) throw fail("sidecar key 'bounds' is not an object");
     for (const auto& [name, b] : bounds.items()) {
       const std::string where = "sidecar bound of '" + name + "'";
-      const bool known = std::any_of(s.columns.begin() + 1, s.columns.end(),
-                                     [&](const TrajectoryColumn& c) { return c.name == name; });
-      if (!known) throw fail(where + ": no such column");
+      if (!namesAColumn(s.columns, name)) throw fail(where + ": no such column");
       auto side = [&](const json& v, double none) {
         if (v.is_null()) return none;
         if (!v.is_number()) throw fail(where + " is not [lower, upper] of numbers or null");
@@ -349,9 +352,7 @@ void writeTrajectory(const std::string& path, const Solution& s, const Trajector
       if (columns[i].name == columns[j].name)
         throw std::invalid_argument("writeTrajectory: two columns are named '" + columns[i].name + "'");
   for (const auto& [name, b] : metadata.bounds) {
-    const bool known =
-        std::any_of(columns.begin() + 1, columns.end(), [&](const TrajectoryColumn& c) { return c.name == name; });
-    if (!known) throw std::invalid_argument("writeTrajectory: a bound names '" + name + "', not a column of the solution");
+    if (!namesAColumn(columns, name)) throw std::invalid_argument("writeTrajectory: a bound names '" + name + "', not a column of the solution");
     if (std::isnan(b.lower) || std::isnan(b.upper) || b.lower > b.upper)
       throw std::invalid_argument("writeTrajectory: the bound of '" + name + "' is [" + formatNumber(b.lower) + ", " +
                                   formatNumber(b.upper) + "] (NaN or lower > upper)");

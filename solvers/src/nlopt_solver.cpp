@@ -116,6 +116,13 @@ struct Context {
     }
   }
 
+  /// Signed distance of row r's cached value from [lower, upper]: > 0 above, < 0 below, 0 within.
+  double rowExcess(int r) const {
+    if (c[r] > flat.rowUpper()[r]) return c[r] - flat.rowUpper()[r];
+    if (c[r] < flat.rowLower()[r]) return c[r] - flat.rowLower()[r];
+    return 0.0;
+  }
+
   /// Half the sum of the squared row violations, and its gradient J^T e if asked for.
   double feasibilityMeasure(const double* z, double* grad) {
     const int n = flat.numVariables();
@@ -123,9 +130,7 @@ struct Context {
     if (grad) std::fill(grad, grad + n, 0.0);
     double measure = 0.0;
     for (int r = 0; r < flat.numConstraints(); ++r) {
-      const double e = c[r] > flat.rowUpper()[r]   ? c[r] - flat.rowUpper()[r]
-                       : c[r] < flat.rowLower()[r] ? c[r] - flat.rowLower()[r]
-                                                   : 0.0;
+      const double e = rowExcess(r);
       if (e == 0.0) continue;
       measure += 0.5 * e * e;
       if (grad) {
@@ -139,8 +144,7 @@ struct Context {
   double violationAt(const double* z) {
     update(z, false);
     double v = 0.0;
-    for (int r = 0; r < flat.numConstraints(); ++r)
-      v = std::max({v, flat.rowLower()[r] - c[r], c[r] - flat.rowUpper()[r]});
+    for (int r = 0; r < flat.numConstraints(); ++r) v = std::max(v, std::abs(rowExcess(r)));
     for (int j = 0; j < flat.numVariables(); ++j)
       v = std::max({v, flat.variableLower()[j] - z[j], z[j] - flat.variableUpper()[j]});
     return v;
@@ -410,15 +414,9 @@ class NloptSolver final : public Solver {
     }
     x = flat.point(z.data());
 
-    double violation = 0.0;
-    try {
-      violation = ctx.violationAt(z.data());
-    } catch (const std::exception&) {
-      violation = HUGE_VAL;
-    }
+    const double violation = safeViolation(ctx, z);
     const bool feasible = violation <= options.constraint_tolerance;
     std::string reason = describe(code);
-    if (restoration_failed) code = nlopt::FAILURE;  // reported as NotConverged with the violation
     switch (code) {
       case nlopt::SUCCESS:
       case nlopt::STOPVAL_REACHED:
@@ -478,6 +476,7 @@ class NloptSolver final : public Solver {
     result.iterations = ctx.iterations;
     result.log = std::move(ctx.log);
     if (restoration_failed) {
+      result.status = Status::NotConverged;
       reason = "the feasibility phase could not meet the constraints: they may be infeasible (violation " +
                number(violation) + " at the returned point)";
     }
