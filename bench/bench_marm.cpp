@@ -100,7 +100,8 @@ marmot::solvers::Result solveRow(const std::string& prefix, const std::string& s
   options.threads = choice.threads;
   const auto r = choice.make(solver)->solve(problem, options);
   std::cout << "| " << prefix << " | " << r.solver << " | " << marmot::solvers::toString(r.status) << " | " << r.cost
-            << " | " << r.max_violation << " | " << r.iterations << " | " << r.time_s << " |" << std::endl;
+            << " | " << r.max_violation << " | " << r.first_order.relative() << " | " << r.iterations << " | " << r.time_s
+            << " |" << std::endl;
   if (verbose) std::cout << "  (" << r.solver << ": " << r.message << ")" << std::endl;
   return r;
 }
@@ -202,8 +203,8 @@ int main(int argc, char** argv) {
     z.nodes = settings.nodes;
     z.self_collision = settings.self_collision;
     const auto b = marmot::marm::buildSingleStanceZeroGravity(parameters, z);
-    std::cout << "| scenario | N | collision | solver | status | cost | max violation | iterations | time (s) |\n"
-                 "|---|---|---|---|---|---|---|---|---|\n";
+    std::cout << "| scenario | N | collision | solver | status | cost | max violation | first order | iterations | time (s) |\n"
+                 "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const std::string& name : solvers)
       solveRow("marm-single-stance-0g | " + std::to_string(z.nodes) + " | " + (z.self_collision ? "yes" : "no"), name,
                *b.problem, choice, max_time);
@@ -220,8 +221,8 @@ int main(int argc, char** argv) {
     std::cout << "postures: start " << b.start.effort_ratio << ", goal " << b.goal.effort_ratio << "\n";
     printCoarse(b.coarse);
     std::cout
-              << "| scenario | thigh | shin | N | solver | status | cost | max violation | iterations | time (s) |\n"
-                 "|---|---|---|---|---|---|---|---|---|---|\n";
+              << "| scenario | thigh | shin | N | solver | status | cost | max violation | first order | iterations | time (s) |\n"
+                 "|---|---|---|---|---|---|---|---|---|---|---|\n";
     std::ostringstream prefix;
     prefix << "marm-double-stance | " << parameters.thigh_length << " | " << parameters.shin_length << " | " << ds.nodes;
     for (const std::string& name : solvers) {
@@ -232,8 +233,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (!scenarios.empty()) {
-    std::cout << "| scenario | N | solver | status | cost | max violation | iterations | time (s) |\n"
-                 "|---|---|---|---|---|---|---|---|\n";
+    std::cout << "| scenario | N | solver | status | cost | max violation | first order | iterations | time (s) |\n"
+                 "|---|---|---|---|---|---|---|---|---|\n";
     for (const std::string& scenario : scenarios) {
       std::optional<marmot::problems::BuiltProblem> built_scenario;
       try {
@@ -298,8 +299,8 @@ int main(int argc, char** argv) {
     // Every term's Jacobian against central differences at the guess (analytic and Jet ones alike).
     std::cout << "derivatives at the guess: " << marmot::ocp::checkDerivatives(nlp, nlp.initialPoint()).summary() << "\n";
   }
-  std::cout << "| scenario | N | solver | status | cost | max violation | iterations | time (s) |\n"
-               "|---|---|---|---|---|---|---|---|\n";
+  std::cout << "| scenario | N | solver | status | cost | max violation | first order | iterations | time (s) |\n"
+               "|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& name : solvers) {
     const auto r = solveRow("marm-single-stance-1g | " + std::to_string(settings.nodes), name, *built.problem, choice,
                             max_time);

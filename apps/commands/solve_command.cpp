@@ -122,6 +122,9 @@ void runSolve(const SolveRequest& req) {
                 {"cost", numberOrNull(result.cost)},
                 {"maximisation", built.maximisation},
                 {"max_violation", numberOrNull(result.max_violation)},
+                {"first_order", {{"stationarity", numberOrNull(result.first_order.stationarity)},
+                                 {"complementarity", numberOrNull(result.first_order.complementarity)},
+                                 {"cost_gradient", numberOrNull(result.first_order.cost_gradient)}}},
                 {"iterations", result.iterations},
                 {"time_s", result.time_s},
                 {"outputs", outs},
@@ -150,6 +153,9 @@ void runSolve(const SolveRequest& req) {
     row("status", std::string(solvers::toString(result.status)) + (result.message.empty() ? "" : ": " + result.message));
     row("cost", number(result.cost) + (built.maximisation ? " (the negative of the maximised objective)" : ""));
     row("max violation", number(result.max_violation));
+    row("first order", "stationarity " + number(result.first_order.stationarity) + ", complementarity " +
+                           number(result.first_order.complementarity) + " (|grad f| " +
+                           number(result.first_order.cost_gradient) + ")");
     row("iterations", std::to_string(result.iterations));
     row("time", number(result.time_s) + " s");
     for (const auto& [k, v] : outputs) row(k, number(v));

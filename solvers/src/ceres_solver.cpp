@@ -27,8 +27,8 @@
 //
 // Stop: Converged when max violation <= constraint_tolerance, Ceres converged, the active set of
 // bounds did not change, the point passes the independent first-order check (checkFirstOrder in
-// kkt_multipliers.hpp: Ceres also "converges" on its step tolerance, and on MARM it did so at
-// points 2-6x above that check's loose limit), and the first-order cost error |λᵀ r| of the
+// kkt_multipliers.hpp: Ceres also "converges" on its step tolerance, at points that are not
+// optima), and the first-order cost error |λᵀ r| of the
 // multiplier estimate is below
 // CeresSettings::cost_accuracy (at most max_polish_iterations more outer iterations for that; the
 // inner solves stop on the gradient, not on Ceres' relative cost change, which halted them early
@@ -489,8 +489,28 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     previous_violation = violation;
   }
 
+  // The outer loop's answer violates its active rows by about λ/μ from outside (MARM at N = 30:
+  // 1.2e-7 on a collision margin, 1.3e-8 on the swing clearance): within the tolerance, but a
+  // report against the limits reads them as outside. Project it onto those rows, when that
+  // changes the cost by at most 1e-6 relative (first order: λᵀΔg; a Newton answer is on them).
+  std::string projection_note;
+  if (settings_.project_onto_violated_rows && result.status == Status::Converged && violation > 0.0) {
+    const ocp::Transcription::Point projected = detail::projectOntoViolatedRows(nlp, x, bounds);
+    const double projected_violation = nlp.maxViolation(projected);
+    const double cost_now = nlp.cost(x), cost_change = std::abs(nlp.cost(projected) - cost_now);
+    if (projected_violation < violation && cost_change <= 1e-6 * std::max(1.0, std::abs(cost_now))) {
+      projection_note = "; projected onto its violated rows (violation " + format(violation) + " -> " +
+                        format(projected_violation) + ", cost change " + format(cost_change) + ")";
+      x = projected;
+      violation = projected_violation;
+    } else {
+      projection_note = "; not projected onto its violated rows (violation " + format(violation) + " -> " +
+                        format(projected_violation) + ", cost change " + format(cost_change) + ")";
+    }
+  }
+
   std::ostringstream msg;
-  msg << reason << "; " << result.iterations << " outer / " << ceres_iterations << " Ceres iterations, max violation "
+  msg << reason << projection_note << "; " << result.iterations << " outer / " << ceres_iterations << " Ceres iterations, max violation "
       << format(violation) << " (tolerance " << format(tol) << "), stationarity (projected |grad L|_inf) " << format(stationarity)
       << (first_order_note.empty() ? "" : ", " + first_order_note) << ", " << active_bounds.lockedCount()
       << " coordinates on an active bound; " << counts.values

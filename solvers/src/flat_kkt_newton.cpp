@@ -58,6 +58,18 @@ std::string tangentName(const ocp::Transcription& nlp, int j) {
   return "-";
 }
 
+/// The flat NLP's point with its linear coordinates clamped to their bounds (free coordinates
+/// within kOnBound of a bound may sit a rounding error outside it).
+ocp::Transcription::Point clampedReference(const ocp::Transcription& nlp, const FlatNlp& flat) {
+  ocp::Transcription::Point x = flat.reference();
+  for (std::size_t b = 0; b < nlp.blocks().size(); ++b) {
+    const auto& block = nlp.blocks()[b];
+    for (int c = 0; c < block.nx; ++c)
+      if (block.linear[c] >= 0) x[b][c] = std::clamp(x[b][c], block.lower[c], block.upper[c]);
+  }
+  return x;
+}
+
 }  // namespace
 
 KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcription::Point& x0,
@@ -119,7 +131,7 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
     Evaluation e;
     double dual_error = 0.0, primal_error = 0.0, first_error = -1.0, last_shift = 0.0;
     int worst_row = -1;
-    bool kkt_met = false;
+    bool kkt_met = false, ended_evaluated = false;
     std::string failure;
     VecX<double> last_dz, last_dlambda;
     double last_fraction = 0.0;  // of the last Newton step still applied (0: none taken yet)
@@ -183,11 +195,13 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
       // Near a KKT point of the guessed active set Newton gains digits at every step; one that has
       // not gained one in three steps is not near one (or its Hessian is not good enough there).
       if (it >= 3 && error > 0.1 * first_error) {
+        ended_evaluated = true;
         failure = "no progress (KKT residual " + sci(error) + " after " + std::to_string(it) + " steps, from " +
                   sci(first_error) + (worst_row >= 0 ? "; worst row " + constraintRowName(nlp, worst_row) : "") + ")";
         break;
       }
       if (it >= s.max_iterations) {
+        ended_evaluated = true;
         failure = "not converged in " + std::to_string(s.max_iterations) + " steps (dual " + sci(dual_error) +
                   ", primal " + sci(primal_error) + (worst_row >= 0 ? " in " + constraintRowName(nlp, worst_row) : "") + ")";
         break;
@@ -301,7 +315,10 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
     if (!kkt_met) {
       result.violation = std::numeric_limits<double>::quiet_NaN();
       result.outcome = "attempt " + std::to_string(attempt + 1) + ": " + failure;
-      return result;
+      // Levelled off with the active rows met (MARM: dual errors of 1e-5 where the target is
+      // 1e-8): near a KKT point of this guess, so its active set is corrected as for a converged
+      // attempt. Session 13 found Newton's guesses miss active torque and collision rows there.
+      if (!ended_evaluated || primal_error > s.constraint_tolerance) return result;
     }
 
     // Is the active set's KKT point one of the whole problem? Correct the guess where it is not.
@@ -333,14 +350,9 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
       }
     }
     if (added == 0 && dropped == 0) {
+      if (!kkt_met) return result;  // nothing to correct, and not a KKT point
       result.accepted = true;
-      result.x = flat.reference();
-      // Free coordinates within kOnBound of a bound may sit a rounding error outside it.
-      for (std::size_t b = 0; b < nlp.blocks().size(); ++b) {
-        const auto& block = nlp.blocks()[b];
-        for (int c = 0; c < block.nx; ++c)
-          if (block.linear[c] >= 0) result.x[b][c] = std::clamp(result.x[b][c], block.lower[c], block.upper[c]);
-      }
+      result.x = clampedReference(nlp, flat);
       result.lambda = lambda;
       result.violation = nlp.maxViolation(result.x);
       result.outcome = "KKT point after " + std::to_string(result.iterations) + " Newton steps (" +
@@ -348,8 +360,8 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
                        std::to_string(n - nf) + " fixed coordinates; stationarity " + sci(dual_error) + ")";
       return result;
     }
-    result.outcome = "attempt " + std::to_string(attempt + 1) + ": active set corrected (" + std::to_string(added) +
-                     " added, " + std::to_string(dropped) + " dropped)";
+    result.outcome = "attempt " + std::to_string(attempt + 1) + (kkt_met ? "" : " (" + failure + ")") +
+                     ": active set corrected (" + std::to_string(added) + " added, " + std::to_string(dropped) + " dropped)";
   }
   result.outcome += "; no more attempts";
   return result;

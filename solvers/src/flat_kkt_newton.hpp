@@ -27,7 +27,9 @@
 // every row and bound within constraint_tolerance, |∇f + Jᵀλ| projected on the bounds within
 // optimality_tolerance, the multipliers of active inequality rows and bounds of the right sign. A
 // wrong guess is corrected (violated rows and bounds added, wrong-signed ones dropped) and Newton
-// starts again from the same point, a few times; otherwise the caller keeps its own iterate.
+// starts again from the same point, a few times; so is the guess of an attempt whose dual error
+// levels off with its active rows met (near a KKT point of a wrong guess). Otherwise the caller
+// keeps its own iterate.
 
 #include <functional>
 #include <ostream>

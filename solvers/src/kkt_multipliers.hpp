@@ -3,6 +3,7 @@
 // backend's warm starts) and a first-order optimality measure any backend can check its answer
 // with. Private to the solvers library.
 
+#include <algorithm>
 #include <functional>
 #include <string>
 
@@ -50,29 +51,58 @@ double projectedGradientNorm(const ocp::Transcription& nlp, const VecX<double>& 
 
 /// First-order optimality of x, measured independently of the solver that produced it.
 struct Stationarity {
-  double value = 0.0;     ///< max-norm of the projected Lagrangian gradient (0 at a KKT point)
-  double gradient = 0.0;  ///< max-norm of the cost gradient alone, for a relative test
+  double value = 0.0;            ///< max-norm of the projected Lagrangian gradient (0 at a KKT point)
+  double complementarity = 0.0;  ///< max |λ_i| s_i and z_j s_j: multiplier times slack of the candidates
+  double gradient = 0.0;         ///< max-norm of the cost gradient alone, for a relative test
 };
-/// ∇f + Jᵀλ with the least-squares multipliers of the rows active within `active_tolerance`,
-/// projected on the variable bounds: a coordinate within `active_tolerance` of a bound counts only
-/// the part of the gradient whose descent direction leaves the bound inwards.
+/// The KKT error of x with multipliers estimated there: candidates are the equalities and the
+/// inequality rows and variable bounds within `candidate_tolerance` of a bound (or beyond it); λ
+/// (rows) and z (bounds: the part of the Lagrangian gradient a bound takes) minimise |∇f + Jᵀλ|
+/// by least squares, candidates of the wrong sign (a row pulled off its bound, a bound pushed
+/// inwards) dropped until the signs agree. `value` is what is left of the gradient; a candidate
+/// that is not quite at its bound pays multiplier times slack in `complementarity`. So an
+/// interior-point answer (a bound it approaches to 1e-5, multiplier 1e-3) reads as the KKT point
+/// it is, and a point that stops short of a bound its gradient pushes towards does not.
 Stationarity projectedStationarity(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
-                                   const ConstraintBounds& bounds, double active_tolerance);
+                                   const ConstraintBounds& bounds, double candidate_tolerance);
 
-/// Whether a solver's stop is a first-order point, judged independently of the solver: the
-/// projected Lagrangian gradient with least-squares multipliers (projectedStationarity, rows and
-/// bounds active within constraint_tolerance) at most max(optimality_tolerance, 1e-2 max(1, |∇f|∞)).
-/// Real answers measured 6e-9 to 2.3e-5 (SLSQP on the named problems), 1.7e-4 relative (MMA on
-/// HS071, a first-order method); a stalled SLSQP 4.95. Loose on purpose: it catches stops that are
-/// not optima (NLopt's ftol/xtol stops, Ceres' step-tolerance stop), not answers of low accuracy.
+/// How near a bound a row or coordinate must be to be a candidate in checkFirstOrder.
+inline double firstOrderCandidateTolerance(double constraint_tolerance) {
+  return std::max(1e-3, 100.0 * constraint_tolerance);
+}
+
+/// The largest KKT error (max of value and complementarity) accepted as a first-order point:
+/// max(optimality_tolerance, 1e-3 max(1, |∇f|∞)). Measured on the answers of every backend on the
+/// named problems: at most 2.7e-5 relative (SLSQP with CVODES on Goddard), 1.1e-6 for Ipopt on
+/// Goddard and MARM; the stops it must catch read from 5e-3 (SLSQP's "converged" MARM single stance
+/// at N = 6, 0.2091 where Ipopt finds 0.1921 from it) to 4.95 (a stalled SLSQP on Goddard). It
+/// judges whether a stop is an optimum, not how accurate it is: optimality_tolerance is each
+/// backend's own, tighter test.
+inline double firstOrderLimit(double cost_gradient, double optimality_tolerance) {
+  return std::max(optimality_tolerance, 1e-3 * std::max(1.0, cost_gradient));
+}
+
+/// Whether a solver's stop is a first-order point, judged independently of the solver: the KKT
+/// error max(value, complementarity) of projectedStationarity (candidates within
+/// firstOrderCandidateTolerance) at most firstOrderLimit.
 struct FirstOrderCheck {
-  double value = 0.0;  ///< the projected gradient
+  double value = 0.0;  ///< the KKT error: max(stationarity, complementarity)
   double limit = 0.0;
   bool ok() const { return value <= limit; }
-  std::string describe() const;  ///< "first-order stationarity V (limit L: least-squares multipliers)"
+  std::string describe() const;  ///< "first-order KKT error V (limit L: least-squares multipliers)"
 };
 FirstOrderCheck checkFirstOrder(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
                                 const ConstraintBounds& bounds, double constraint_tolerance,
                                 double optimality_tolerance);
+
+/// The nearest point (least tangent step, Gauss-Newton) that meets the rows x violates: each
+/// violated row is moved onto the bound it crosses (an equality onto its value; a row on or within
+/// 1e-9 of a bound, in the units of x, onto it, so that the step does not push it out), coordinates
+/// on a bound stay, the others are clamped into their bounds. A few steps while the violation falls;
+/// returns x itself when none lowers it. An augmented Lagrangian's answer violates its active rows
+/// by about λ/μ (MARM's collision and clearance rows: 1e-7); this puts them on their bounds, as an
+/// active-set method's answer is, for a first-order change of the cost of λᵀΔg.
+ocp::Transcription::Point projectOntoViolatedRows(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
+                                                  const ConstraintBounds& bounds);
 
 }  // namespace marmot::solvers::detail

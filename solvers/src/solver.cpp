@@ -1,5 +1,8 @@
 #include "marmot/solvers/solver.hpp"
 
+#include "kkt_multipliers.hpp"
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -21,6 +24,30 @@ const char* toString(Status s) {
 }
 
 bool isUsable(Status s) { return s == Status::Converged; }
+
+double FirstOrderMeasure::relative() const {
+  return std::max(stationarity, complementarity) / std::max(1.0, cost_gradient);
+}
+
+namespace {
+
+/// The same first-order measure for every backend's answer; NaN when the point cannot be evaluated
+/// (a numerical failure may leave non-finite values).
+FirstOrderMeasure measureFirstOrder(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
+                                    const Options& options) {
+  FirstOrderMeasure out;
+  try {
+    const detail::Stationarity st = detail::projectedStationarity(nlp, x, detail::constraintBounds(nlp),
+                                                                  detail::firstOrderCandidateTolerance(options.constraint_tolerance));
+    out.stationarity = st.value;
+    out.complementarity = st.complementarity;
+    out.cost_gradient = st.gradient;
+  } catch (const std::exception&) {
+  }
+  return out;
+}
+
+}  // namespace
 
 void printIteration(std::ostream& os, const IterationRecord& r) {
   char line[160];
@@ -55,6 +82,18 @@ Result Solver::solve(const ocp::Problem& problem, const Options& options, const 
     r.solution = nlp.solution(x);
     r.cost = r.solution.cost;
     r.max_violation = r.solution.max_violation;
+    r.first_order = measureFirstOrder(nlp, x, options);
+    // Nor is a stop that is not a first-order point an answer, whatever the backend's own test
+    // said (each backend measures optimality in its own scaling; this one is the same for all).
+    const double kkt_error = std::max(r.first_order.stationarity, r.first_order.complementarity);
+    const double kkt_limit = detail::firstOrderLimit(r.first_order.cost_gradient, options.optimality_tolerance);
+    if (r.status == Status::Converged && !(kkt_error <= kkt_limit)) {
+      r.status = Status::NotConverged;
+      char why[200];
+      std::snprintf(why, sizeof why, " (but the first-order KKT error %.3g of the point exceeds %.3g: not a local optimum)",
+                    kkt_error, kkt_limit);
+      r.message += why;
+    }
     // A backend may think it converged while the point is infeasible by our measure: say so.
     if (r.status == Status::Converged && r.max_violation > options.constraint_tolerance) {
       r.status = Status::NotConverged;

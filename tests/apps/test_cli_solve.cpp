@@ -101,6 +101,13 @@ TEST(CliSolve, JsonReportMatchesTheSameSolveInProcess) {
   EXPECT_NEAR(doc["cost"].get<double>(), 12.0 * 400 / 399, 1e-5 * 12);
   EXPECT_EQ(doc["iterations"], r.iterations);
   EXPECT_LE(doc["max_violation"].get<double>(), 1e-6);
+  // The KKT error of the answer, the same in the JSON as in the Result (the exact discrete optimum
+  // of a quadratic: round-off).
+  ASSERT_TRUE(doc.contains("first_order"));
+  EXPECT_NEAR(doc["first_order"]["stationarity"].get<double>(), r.first_order.stationarity, 1e-12);
+  EXPECT_LE(doc["first_order"]["stationarity"].get<double>(), 1e-6);
+  EXPECT_EQ(doc["first_order"]["complementarity"].get<double>(), r.first_order.complementarity);
+  EXPECT_NEAR(doc["first_order"]["cost_gradient"].get<double>(), r.first_order.cost_gradient, 1e-12);
   EXPECT_GT(doc["time_s"].get<double>(), 0.0);
   EXPECT_NEAR(doc["outputs"]["final_time"].get<double>(), 1.0, 1e-14);
   EXPECT_NEAR(doc["outputs"]["final_position"].get<double>(), 1.0, 1e-6);

@@ -32,7 +32,9 @@ bool knownFailure(const SolveCase& c) {
       // at 58.22552 with violation 9e-12), 1.04 % below Kelly's 58.8392 (Ipopt: 58.82970). It is a
       // real swing, not an artefact: MuJoCo shooting from its nodes lands on the next ones to RK4's
       // local error, and at N = 200 it costs 58.0829 against Ipopt's 58.8181
-      // (tests/oracle/test_cart_pole_replay.cpp). Kelly's figure is a local optimum.
+      // (tests/oracle/test_cart_pole_replay.cpp). Both are KKT points of the transcription
+      // (Result::first_order: 1.2e-13 for Ceres' answer, 2.3e-11 for Ipopt's). Kelly's figure is a
+      // local optimum.
       {"cart-pole", "ceres", "rk4"},
       // Converges (12 outer iterations, 81 s, violation 3.3e-7; 25 / 178 s before the CVODES defects
       // gave the Newton phase their curvature) to the same cheaper local optimum as rk4: 58.22496,
@@ -115,11 +117,11 @@ TEST_P(SolveNamedProblem, ReachesTheReference) {
     measured = built.quantity(built.reference->quantity, r.solution);
     error = built.reference->error(measured);
   }
-  std::printf("RESULT | %s | %s | %s | N=%d | status=%s | cost=%.10g | %s=%.10g | error=%.3e | viol=%.2e | it=%d | "
-              "time=%.3fs\n",
+  std::printf("RESULT | %s | %s | %s | N=%d | status=%s | cost=%.10g | %s=%.10g | error=%.3e | viol=%.2e | kkt=%.2e | "
+              "it=%d | time=%.3fs\n",
               c.problem.c_str(), r.solver.c_str(), c.integrator.c_str(), c.nodes, solvers::toString(r.status), r.cost,
               built.reference ? built.reference->quantity.c_str() : "-", measured, error, r.max_violation,
-              r.iterations, r.time_s);
+              r.first_order.relative(), r.iterations, r.time_s);
 
   if (!built.feasible) {
     EXPECT_NE(r.status, solvers::Status::Converged) << "an infeasible problem was reported converged: " << r.message;
@@ -132,6 +134,11 @@ TEST_P(SolveNamedProblem, ReachesTheReference) {
       << built.reference->quantity << " = " << measured << ", reference " << built.reference->value
       << (built.reference->relative ? " (relative error)" : "");
   EXPECT_LE(r.max_violation, options.constraint_tolerance);
+  // The same KKT measure for every backend (Result::first_order): measured at most 2.7e-5 relative
+  // on these answers (SLSQP with CVODES on Goddard), 1.1e-6 for Ipopt, 4e-11 for Ceres.
+  EXPECT_LE(r.first_order.relative(), 1e-4) << "stationarity " << r.first_order.stationarity << ", complementarity "
+                                            << r.first_order.complementarity << ", |grad f| "
+                                            << r.first_order.cost_gradient;
 }
 
 // CVODES shooting gives Ipopt's exact Hessian the dynamics' curvature (its sensitivity Jacobians

@@ -7,6 +7,7 @@
 #include "flat_kkt_newton.hpp"
 #include "marmot/ocp/problem.hpp"
 #include "marmot/ocp/transcription.hpp"
+#include "two_row_quadratic.hpp"
 
 namespace marmot::solvers::detail {
 namespace {
@@ -17,23 +18,7 @@ using ocp::Problem;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// min (x - 1)² + (y - 1)²  s.t.  x + y <= 3 (row 0),  x <= 0.5 (row 1),  y <= y_max (a bound).
-/// Optimum: (0.5, min(1, y_max)); row 1 active with λ = 1 (∇f = (-1, ·) + λ (1, 0) = 0).
-Problem quadraticWithTwoRows(double y_max) {
-  Problem p(1);
-  p.setTimeStep(1.0);
-  auto x = p.addSingle("x", 2);
-  p.setBounds(x, NodeSet::all(), Eigen::Vector2d(-kInf, -kInf), Eigen::Vector2d(kInf, y_max));
-  p.addResidual("distance", NodeSet::initial(), {x}, makeTerm(2, [](const auto& in, auto r) {
-                  r[0] = in[0][0] - 1.0;
-                  r[1] = in[0][1] - 1.0;
-                }));
-  p.addConstraint("sum", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0] + in[0][1]; }),
-                  Eigen::Matrix<double, 1, 1>(-kInf), Eigen::Matrix<double, 1, 1>(3.0));
-  p.addConstraint("x_limit", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0]; }),
-                  Eigen::Matrix<double, 1, 1>(-kInf), Eigen::Matrix<double, 1, 1>(0.5));
-  return p;
-}
+using test::quadraticWithTwoRows;
 
 ocp::Transcription::Point pointAt(const ocp::Transcription& nlp, double x, double y) {
   ocp::Transcription::Point pt = nlp.initialPoint();

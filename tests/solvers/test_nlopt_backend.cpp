@@ -199,7 +199,7 @@ TEST(NloptBackend, AStopAwayFromAnOptimumIsNotConverged) {
     report("loose stop", r);
     EXPECT_EQ(r.status, Status::NotConverged) << r.message;
     EXPECT_FALSE(r.usable());
-    EXPECT_NE(r.message.find("first-order stationarity"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("first-order KKT error"), std::string::npos) << r.message;
   }
   const Result r = makeNloptSolver("slsqp")->solve(quarticValley(7.0), tightOptions());
   report("tight stop", r);

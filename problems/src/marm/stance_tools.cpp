@@ -121,13 +121,15 @@ VecX<double> closestPosture(const std::shared_ptr<const Model>& model, const std
   // posture searches (starts, least effort) were measured with these settings: pin them rather than
   // follow the backend's defaults (with penalty growth 3 the single stance's best start posture
   // went from 0.688 to 1.30 of the efforts; the Newton acceleration came later; with the
-  // quadratic line search, 0.69 -> 1.20).
+  // quadratic line search, 0.69 -> 1.20; projected onto its violated rows, the registry's single
+  // stance moved from 0.040876 to 0.041742).
   solvers::CeresSettings settings;
   settings.line_search_interpolation = "cubic";
   settings.penalty_growth = 10.0;
   settings.max_bound_passes = 0;
   settings.warm_start_penalty = settings.initial_penalty;
   settings.newton_acceleration = false;
+  settings.project_onto_violated_rows = false;
   const solvers::Result r = solvers::makeCeresSolver(settings)->solve(*p, options);
   if (!r.usable()) {
     std::string which;

@@ -63,6 +63,11 @@ struct CeresSettings {
   /// within the tolerances (signs of the multipliers included). The augmented Lagrangian alone
   /// converges linearly and its Gauss-Newton inner solves drop the constraint curvature.
   bool newton_acceleration = true;
+  /// Move a converged answer onto the rows it violates (least tangent step; an augmented
+  /// Lagrangian's answer sits about λ/μ outside its active rows, within constraint_tolerance but
+  /// outside the limits a report holds it to), when that lowers the violation and changes the cost
+  /// by at most 1e-6 max(1, |f|).
+  bool project_onto_violated_rows = true;
   double newton_violation = 1e-2;
   int newton_max_iterations = 10;  ///< Newton steps per active-set guess
   /// "sparse_normal_cholesky" (default: cost linear in N on banded multiple-shooting Jacobians),

@@ -11,6 +11,7 @@
 // No backend header is included here; each backend lives in its own source files.
 
 #include <iosfwd>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -68,12 +69,26 @@ struct IterationRecord {
   double time_s = 0.0;     ///< since the start of the solve
 };
 
+/// First-order optimality of the returned point, measured the same way for every backend (a KKT
+/// error with least-squares multipliers: solvers/src/kkt_multipliers.hpp). `stationarity` is the
+/// max-norm of the Lagrangian gradient ∇f + Jᵀλ left once rows and bounds near their bounds take
+/// their share (0 at a KKT point), `complementarity` the largest multiplier times slack of those,
+/// `cost_gradient` the max-norm of ∇f alone, the scale both are read against.
+struct FirstOrderMeasure {
+  double stationarity = std::numeric_limits<double>::quiet_NaN();
+  double complementarity = std::numeric_limits<double>::quiet_NaN();
+  double cost_gradient = std::numeric_limits<double>::quiet_NaN();
+  /// max(stationarity, complementarity) / max(1, cost_gradient); NaN when not measured.
+  double relative() const;
+};
+
 struct Result {
   Status status = Status::NotConverged;
   std::string message;  ///< what happened, in words (the backend's reason included)
   std::string solver;   ///< backend name, e.g. "ceres", "nlopt-slsqp", "ipopt"
   double cost = 0.0;
   double max_violation = 0.0;
+  FirstOrderMeasure first_order;  ///< of the returned point, by the same measure for every backend
   int iterations = 0;
   double time_s = 0.0;
   std::vector<IterationRecord> log;
