@@ -58,18 +58,6 @@ std::string tangentName(const ocp::Transcription& nlp, int j) {
   return "-";
 }
 
-/// The flat NLP's point with its linear coordinates clamped to their bounds (free coordinates
-/// within kOnBound of a bound may sit a rounding error outside it).
-ocp::Transcription::Point clampedReference(const ocp::Transcription& nlp, const FlatNlp& flat) {
-  ocp::Transcription::Point x = flat.reference();
-  for (std::size_t b = 0; b < nlp.blocks().size(); ++b) {
-    const auto& block = nlp.blocks()[b];
-    for (int c = 0; c < block.nx; ++c)
-      if (block.linear[c] >= 0) x[b][c] = std::clamp(x[b][c], block.lower[c], block.upper[c]);
-  }
-  return x;
-}
-
 }  // namespace
 
 KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcription::Point& x0,
@@ -352,7 +340,7 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
     if (added == 0 && dropped == 0) {
       if (!kkt_met) return result;  // nothing to correct, and not a KKT point
       result.accepted = true;
-      result.x = clampedReference(nlp, flat);
+      result.x = clampToBounds(nlp, flat.reference());
       result.lambda = lambda;
       result.violation = nlp.maxViolation(result.x);
       result.outcome = "KKT point after " + std::to_string(result.iterations) + " Newton steps (" +

@@ -3,7 +3,6 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 namespace marmot::solvers::detail {
@@ -103,6 +102,13 @@ VecX<double> lagrangianGradient(const Linearization& lin, const VecX<double>& la
   VecX<double> grad = lin.cost_gradient;
   for (const auto& t : lin.jacobian) grad[t.col()] += t.value() * lambda[t.row()];
   return grad;
+}
+
+/// max_j |∂g_i/∂x_j| per row: reads a row's slack in the units of x.
+VecX<double> rowNorms(const Linearization& lin) {
+  VecX<double> norm = VecX<double>::Zero(lin.g.size());
+  for (const auto& e : lin.jacobian) norm[e.row()] = std::max(norm[e.row()], std::abs(e.value()));
+  return norm;
 }
 
 /// λ minimising |∇f + Jᵀλ| over the coordinates marked free, with λ = 0 outside the rows marked
@@ -238,8 +244,7 @@ Stationarity kktErrorWithin(const ocp::Transcription& nlp, const ocp::Transcript
   // A row's slack is read in the units of x: divided by its largest derivative, it is about how
   // far x must move to reach the bound (a torque row 1 Nm from its limit with a derivative of
   // 1e4 Nm/rad is 1e-4 rad away; Ipopt's multipliers on such rows matter for the gradient).
-  VecX<double> row_norm = VecX<double>::Zero(m);
-  for (const auto& e : lin.jacobian) row_norm[e.row()] = std::max(row_norm[e.row()], std::abs(e.value()));
+  const VecX<double> row_norm = rowNorms(lin);
   for (int r = 0; r < m; ++r) {
     row_side[r] = nearerBound(lin.g[r], bounds.lower[r], bounds.upper[r]);
     row_in[r] = row_side[r].side == 0 || row_side[r].slack <= candidate_tolerance * std::max(row_norm[r], 1e-12);
@@ -368,6 +373,15 @@ FirstOrderCheck checkFirstOrder(const ocp::Transcription& nlp, const ocp::Transc
   return {std::max(st.value, st.complementarity), firstOrderLimit(st.gradient, optimality_tolerance)};
 }
 
+ocp::Transcription::Point clampToBounds(const ocp::Transcription& nlp, ocp::Transcription::Point x) {
+  for (std::size_t b = 0; b < nlp.blocks().size(); ++b) {
+    const auto& block = nlp.blocks()[b];
+    for (int c = 0; c < block.nx; ++c)
+      if (block.linear[c] >= 0) x[b][c] = std::clamp(x[b][c], block.lower[c], block.upper[c]);
+  }
+  return x;
+}
+
 ocp::Transcription::Point projectOntoViolatedRows(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
                                                   const ConstraintBounds& bounds) {
   const int n = nlp.tangentSize();
@@ -380,8 +394,8 @@ ocp::Transcription::Point projectOntoViolatedRows(const ocp::Transcription& nlp,
     // The bound each row is moved onto: the violated rows, and with them the equalities and the
     // rows on or just inside a bound (within 1e-9 in the units of x), which the step must not push
     // out in their turn.
-    VecX<double> target = VecX<double>::Zero(m), row_norm = VecX<double>::Zero(m);
-    for (const auto& e : lin.jacobian) row_norm[e.row()] = std::max(row_norm[e.row()], std::abs(e.value()));
+    VecX<double> target = VecX<double>::Zero(m);
+    const VecX<double> row_norm = rowNorms(lin);
     for (int i = 0; i < m; ++i) {
       const double near = 1e-9 * std::max(1.0, row_norm[i]);
       if (lin.g[i] < bounds.lower[i] + near) rows[i] = 1, target[i] = bounds.lower[i];
@@ -416,12 +430,7 @@ ocp::Transcription::Point projectOntoViolatedRows(const ocp::Transcription& nlp,
       if (index[i] >= 0) rhs[index[i]] = target[i] - lin.g[i];
     const VecX<double> dz = A.transpose() * ldlt.solve(rhs);
     if (!dz.allFinite()) break;
-    ocp::Transcription::Point trial = nlp.integrate(best, dz);
-    for (std::size_t b = 0; b < nlp.blocks().size(); ++b) {
-      const auto& block = nlp.blocks()[b];
-      for (int c = 0; c < block.nx; ++c)
-        if (block.linear[c] >= 0) trial[b][c] = std::clamp(trial[b][c], block.lower[c], block.upper[c]);
-    }
+    ocp::Transcription::Point trial = clampToBounds(nlp, nlp.integrate(best, dz));
     double trial_violation = std::numeric_limits<double>::infinity();
     try {
       trial_violation = nlp.maxViolation(trial);

@@ -95,6 +95,9 @@ FirstOrderCheck checkFirstOrder(const ocp::Transcription& nlp, const ocp::Transc
                                 const ConstraintBounds& bounds, double constraint_tolerance,
                                 double optimality_tolerance);
 
+/// x with its linear coordinates clamped into their bounds.
+ocp::Transcription::Point clampToBounds(const ocp::Transcription& nlp, ocp::Transcription::Point x);
+
 /// The nearest point (least tangent step, Gauss-Newton) that meets the rows x violates: each
 /// violated row is moved onto the bound it crosses (an equality onto its value; a row on or within
 /// 1e-9 of a bound, in the units of x, onto it, so that the step does not push it out), coordinates

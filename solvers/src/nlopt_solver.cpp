@@ -27,7 +27,6 @@
 #include <string>
 
 #include "flat_nlp.hpp"
-#include "kkt_multipliers.hpp"
 #include "marmot/solvers/backends.hpp"
 
 namespace marmot::solvers {
@@ -460,18 +459,9 @@ class NloptSolver final : public Solver {
         break;
       default: result.status = Status::NumericalFailure; break;
     }
-    if (result.status == Status::Converged) {
-      // NLopt's ftol/xtol stops also end a stalled line search (SLSQP on Goddard from a coasting
-      // guess: 4 iterations, "converged" with a stationarity of 4.95 against 2e-5 for its real
-      // answers): an answer is Converged only if it is first-order stationary.
-      const detail::FirstOrderCheck first_order = detail::checkFirstOrder(
-          nlp, x, detail::constraintBounds(nlp), options.constraint_tolerance, options.optimality_tolerance);
-      reason += "; " + first_order.describe();
-      if (!first_order.ok()) {
-        result.status = Status::NotConverged;
-        reason += ", above the limit: the stop is not a local optimum";
-      }
-    }
+    // NLopt's ftol/xtol stops also end a stalled line search (SLSQP on Goddard from a coasting
+    // guess: 4 iterations, "converged" with a KKT error of 4.95; MARM's single stance at N = 6:
+    // 0.2091 where Ipopt goes on to 0.1921): Solver::solve's first-order test demotes such a stop.
     const auto& counts = flat.counts();
     result.iterations = ctx.iterations;
     result.log = std::move(ctx.log);
