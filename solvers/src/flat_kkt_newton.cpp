@@ -289,6 +289,12 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
         if (free_index[j] >= 0) dz[j] = sol[free_index[j]];
       for (int i = 0; i < m; ++i)
         if (active_index[i] >= 0) dlambda[i] = sol[nf + active_index[i]];
+      if (s.log) {
+        Eigen::Index jmax = 0;
+        const double big = dz.cwiseAbs().maxCoeff(&jmax);
+        *s.log << "    step |dz|inf " << sci(big) << " at " << tangentName(nlp, static_cast<int>(jmax)) << ", |dlambda|inf "
+               << sci(dlambda.size() ? dlambda.cwiseAbs().maxCoeff() : 0.0) << ", shift " << sci(delta) << "\n";
+      }
       // Full steps: the largest KKT residual is not monotone along Newton's path (halving the
       // steps whenever it grew stalled the cart-pole's attempts that full steps finish in three).
       lambda += dlambda;
