@@ -8,6 +8,7 @@
 #include <string>
 
 #include "marmot/ocp/solution.hpp"
+#include "marmot/ocp/trajectory_io.hpp"
 
 namespace marmot::ocp::detail {
 
@@ -15,6 +16,11 @@ namespace marmot::ocp::detail {
 /// and values agree in count, it has at least two node times, and every variable has one value of
 /// its components' size on each node its kind has (trajectory_io.cpp).
 void checkSolutionShape(const Solution& s, const std::string& writer);
+
+/// Throws std::invalid_argument "<writer>: ..." unless every bound of `metadata` names a column
+/// "variable.component" of the solution and is an interval: no NaN, lower <= upper
+/// (trajectory_io.cpp).
+void checkBounds(const Solution& s, const TrajectoryMetadata& metadata, const std::string& writer);
 
 /// Throws std::runtime_error "cannot write <what> '<path>': it exists and is a FIFO, not a regular
 /// file" when `path` is taken by anything but a regular file: a rename would replace a FIFO, a

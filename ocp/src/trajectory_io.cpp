@@ -316,6 +316,16 @@ std::vector<TrajectoryColumn> trajectoryColumns(const Solution& s, const Traject
   return columns;
 }
 
+void detail::checkBounds(const Solution& s, const TrajectoryMetadata& metadata, const std::string& writer) {
+  const std::vector<TrajectoryColumn> columns = trajectoryColumns(s, metadata);
+  for (const auto& [name, b] : metadata.bounds) {
+    if (!namesAColumn(columns, name)) throw std::invalid_argument(writer + ": a bound names '" + name + "', not a column of the solution");
+    if (std::isnan(b.lower) || std::isnan(b.upper) || b.lower > b.upper)
+      throw std::invalid_argument(writer + ": the bound of '" + name + "' is [" + formatNumber(b.lower) + ", " +
+                                  formatNumber(b.upper) + "] (NaN or lower > upper)");
+  }
+}
+
 void detail::checkSolutionShape(const Solution& s, const std::string& writer) {
   const std::size_t nv = s.variable_names.size();
   if (s.variable_kinds.size() != nv || s.component_names.size() != nv || s.values.size() != nv)
@@ -351,12 +361,7 @@ void writeTrajectory(const std::string& path, const Solution& s, const Trajector
     for (std::size_t j = 0; j < i; ++j)
       if (columns[i].name == columns[j].name)
         throw std::invalid_argument("writeTrajectory: two columns are named '" + columns[i].name + "'");
-  for (const auto& [name, b] : metadata.bounds) {
-    if (!namesAColumn(columns, name)) throw std::invalid_argument("writeTrajectory: a bound names '" + name + "', not a column of the solution");
-    if (std::isnan(b.lower) || std::isnan(b.upper) || b.lower > b.upper)
-      throw std::invalid_argument("writeTrajectory: the bound of '" + name + "' is [" + formatNumber(b.lower) + ", " +
-                                  formatNumber(b.upper) + "] (NaN or lower > upper)");
-  }
+  detail::checkBounds(s, metadata, "writeTrajectory");
 
   // --- CSV ---
   std::string csv;

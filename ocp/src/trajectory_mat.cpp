@@ -143,6 +143,7 @@ std::string matlabName(const std::string& variable) {
 
 void writeTrajectoryMat(const std::string& path, const Solution& s, const TrajectoryMetadata& metadata) {
   detail::checkSolutionShape(s, "writeTrajectoryMat");
+  detail::checkBounds(s, metadata, "writeTrajectoryMat");
   const std::size_t nv = s.variable_names.size();
   std::vector<std::string> names;
   for (std::size_t v = 0; v < nv; ++v) {
@@ -157,9 +158,19 @@ void writeTrajectoryMat(const std::string& path, const Solution& s, const Trajec
     names.push_back(name);
   }
 
-  std::vector<std::pair<std::string, MatVar>> components, kinds, units, outputs;
+  std::vector<std::pair<std::string, MatVar>> components, kinds, units, bounds, outputs;
   for (std::size_t v = 0; v < nv; ++v) {
     components.emplace_back(names[v], cellOfText(names[v], s.component_names[v]));
+    // [lower, upper] per component, ±Inf where the problem sets none (the sidecar's `bounds`).
+    const Eigen::Index n = static_cast<Eigen::Index>(s.component_names[v].size());
+    MatX<double> interval(n, 2);
+    for (Eigen::Index c = 0; c < n; ++c) {
+      const auto it = metadata.bounds.find(s.variable_names[v] + "." + s.component_names[v][c]);
+      const ColumnBound b = it == metadata.bounds.end() ? ColumnBound{} : it->second;
+      interval(c, 0) = b.lower;
+      interval(c, 1) = b.upper;
+    }
+    bounds.emplace_back(names[v], doubleMatrix(names[v], interval));
     kinds.emplace_back(names[v], text(names[v], toString(s.variable_kinds[v])));
     std::vector<std::string> unit;
     for (const std::string& c : s.component_names[v]) {
@@ -192,6 +203,7 @@ void writeTrajectoryMat(const std::string& path, const Solution& s, const Trajec
   info.emplace_back("components", structOf("components", std::move(components)));
   info.emplace_back("kinds", structOf("kinds", std::move(kinds)));
   info.emplace_back("units", structOf("units", std::move(units)));
+  info.emplace_back("bounds", structOf("bounds", std::move(bounds)));
   const MatVar marmot = structOf("marmot", std::move(info));
 
   TemporaryMatFile file(path, "MATLAB 5.0 MAT-file, written by marmot: " + metadata.problem + " (" + metadata.solver + ")");

@@ -511,7 +511,8 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
 
   std::ostringstream msg;
   msg << reason << projection_note << "; " << result.iterations << " outer / " << ceres_iterations << " Ceres iterations, max violation "
-      << format(violation) << " (tolerance " << format(tol) << "), stationarity (projected |grad L|_inf) " << format(stationarity)
+      << format(violation) << " (tolerance " << format(tol) << "), stationarity with the backend's own multipliers (PHR or Newton; |grad L|_inf projected on the bounds) "
+      << format(stationarity)
       << (first_order_note.empty() ? "" : ", " + first_order_note) << ", " << active_bounds.lockedCount()
       << " coordinates on an active bound; " << counts.values
       << " value and " << counts.jacobians << " Jacobian evaluations of the terms";

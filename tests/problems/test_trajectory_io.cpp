@@ -229,6 +229,35 @@ TEST(TrajectoryMat, EveryValueAndTheMetadataReadBackWithMatio) {
   EXPECT_EQ(cellOfText(field(field(info, "units"), "u")), (std::vector<std::string>{""}));
   EXPECT_EQ(textOf(field(field(info, "kinds"), "u")), "input");
   EXPECT_EQ(textOf(field(field(info, "kinds"), "mass")), "parameter");
+  // Bounds as [lower, upper] per component, the sidecar's values, ±Inf where there is none.
+  const double inf = std::numeric_limits<double>::infinity();
+  MatX<double> x_bounds(2, 2), u_bounds(1, 2);
+  x_bounds << -1.0 / 3.0, 0.75, -inf, inf;
+  u_bounds << -inf, 2.0;
+  EXPECT_EQ(matrixOf(field(field(info, "bounds"), "x")), x_bounds);
+  EXPECT_EQ(matrixOf(field(field(info, "bounds"), "u")), u_bounds);
+  EXPECT_EQ(matrixOf(field(field(info, "bounds"), "mass")), (MatX<double>(1, 2) << -inf, inf).finished());
+}
+
+TEST(TrajectoryMat, RefusesBoundsItCannotHoldAndWritesNothing) {
+  TempDir dir;
+  TrajectoryMetadata unknown = sampleMetadata();
+  unknown.bounds["x.acc"] = {0.0, 1.0};
+  try {
+    writeTrajectoryMat(dir.file("unknown.mat"), sampleSolution(), unknown);
+    FAIL() << "a bound of a column the solution does not have was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("writeTrajectoryMat: a bound names 'x.acc'"), std::string::npos) << e.what();
+  }
+  TrajectoryMetadata reversed = sampleMetadata();
+  reversed.bounds["x.vel"] = {1.0, -1.0};
+  try {
+    writeTrajectoryMat(dir.file("reversed.mat"), sampleSolution(), reversed);
+    FAIL() << "lower > upper was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the bound of 'x.vel' is [1, -1]"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(dir.entries().empty());
 }
 
 TEST(TrajectoryMat, NamesBecomeMatlabIdentifiersAndClashesAreRefused) {

@@ -10,7 +10,9 @@
 //                                   cost, max_violation, iterations, time_s, nodes (double),
 //                                   components (struct: per variable a cell of its component
 //                                   names), kinds (struct: per variable "state", "input", ...),
-//                                   units (struct: per variable a cell of its components' units)
+//                                   units (struct: per variable a cell of its components' units),
+//                                   bounds (struct: per variable an n x 2 [lower, upper], ±Inf
+//                                   where none)
 //
 // Variable names become MATLAB identifiers: characters other than letters, digits and '_' turn
 // into '_', a name not starting with a letter gets "v_" in front, and names are cut to 63
@@ -27,8 +29,9 @@ std::string matlabName(const std::string& variable);
 
 /// Writes `s` to `path` as a MAT file. Throws std::invalid_argument for a solution it cannot hold
 /// (two variables whose MATLAB names coincide, or that take the name "time" or "marmot"; values of
-/// the wrong size or on the wrong number of nodes) and std::runtime_error naming the file when it
-/// cannot be written; a failed write leaves no temporary file and an existing file untouched.
+/// the wrong size or on the wrong number of nodes; a bound of no column, NaN or lower > upper) and
+/// std::runtime_error naming the file when it cannot be written; a failed write leaves no
+/// temporary file and an existing file untouched.
 void writeTrajectoryMat(const std::string& path, const Solution& s, const TrajectoryMetadata& metadata);
 
 }  // namespace marmot::ocp
