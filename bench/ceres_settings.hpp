@@ -26,6 +26,7 @@ inline void parseCeresSettings(const std::string& text, marmot::solvers::CeresSe
     else if (key == "newton_acceleration") s.newton_acceleration = std::stoi(value) != 0;
     else if (key == "newton_violation") s.newton_violation = std::stod(value);
     else if (key == "newton_max_iterations") s.newton_max_iterations = std::stoi(value);
+    else if (key == "line_search_iterations") s.line_search_iterations = std::stoi(value);
     else if (key == "linear_solver") s.linear_solver = value;
     else if (key == "line_search_interpolation") s.line_search_interpolation = value;
     else throw std::invalid_argument("--ceres: unknown setting '" + key + "'");

@@ -101,6 +101,7 @@ void checkSettings(const CeresSettings& s) {
   if (!(s.cost_accuracy > 0.0)) fail("cost_accuracy must be positive");
   if (s.max_polish_iterations < 0) fail("max_polish_iterations must be >= 0");
   if (s.max_bound_passes < 0) fail("max_bound_passes must be >= 0");
+  if (s.line_search_iterations < 0) fail("line_search_iterations must be >= 0");
   if (!(s.newton_violation >= 0.0)) fail("newton_violation must be >= 0");
   if (s.newton_max_iterations < 1) fail("newton_max_iterations must be >= 1");
   linearSolverType(s.linear_solver);
@@ -312,8 +313,10 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   co.linear_solver_type = linearSolverType(settings_.linear_solver);
   co.num_threads = std::max(1, options.threads);
   co.max_num_iterations = settings_.max_inner_iterations;
-  // With bounds, Ceres runs an Armijo line search on every trust-region step before judging it; with
-  // cubic interpolation its trial points are evaluated with Jacobians, wasted on rejected steps.
+  // With bounds, Ceres can run an Armijo line search on every trust-region step before judging it
+  // (off by default: it added evaluations without shortening MARM's steps); with cubic
+  // interpolation its trial points are evaluated with Jacobians, wasted on rejected steps.
+  co.max_num_line_search_step_size_iterations = settings_.line_search_iterations;
   co.line_search_interpolation_type = interpolationType(settings_.line_search_interpolation);
   // Relative to the whole AL objective, a decrease below cost_tolerance is not yet stationarity
   // (it stopped inner solves with |grad| ~ 1e-4 on the double integrator): stop on the gradient.

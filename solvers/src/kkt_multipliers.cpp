@@ -408,37 +408,57 @@ ocp::Transcription::Point projectOntoViolatedRows(const ocp::Transcription& nlp,
         if (block.linear[c] >= 0 && (best[b][c] <= block.lower[c] || best[b][c] >= block.upper[c]))
           columns[block.tangent_offset + block.linear[c]] = 0;
     }
-    // The least step dz with J_V dz = target - g_V: dz = J_Vᵀ μ, (J_V J_Vᵀ) μ = target - g_V.
-    std::vector<int> index(m, -1);
-    int nv = 0;
-    for (int i = 0; i < m; ++i)
-      if (rows[i]) index[i] = nv++;
-    if (nv == 0) break;
-    std::vector<Eigen::Triplet<double>> triplets;
-    for (const auto& e : lin.jacobian)
-      if (index[e.row()] >= 0 && columns[e.col()]) triplets.emplace_back(index[e.row()], e.col(), e.value());
-    Eigen::SparseMatrix<double> A(nv, n);
-    A.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SparseMatrix<double> normal = A * A.transpose();
-    double scale = 0.0;
-    for (int k = 0; k < nv; ++k) scale = std::max(scale, normal.coeff(k, k));
-    for (int k = 0; k < nv; ++k) normal.coeffRef(k, k) += 1e-14 * std::max(scale, 1e-300);
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(normal);
-    if (ldlt.info() != Eigen::Success) break;
-    VecX<double> rhs(nv);
-    for (int i = 0; i < m; ++i)
-      if (index[i] >= 0) rhs[index[i]] = target[i] - lin.g[i];
-    const VecX<double> dz = A.transpose() * ldlt.solve(rhs);
-    if (!dz.allFinite()) break;
-    ocp::Transcription::Point trial = clampToBounds(nlp, nlp.integrate(best, dz));
-    double trial_violation = std::numeric_limits<double>::infinity();
-    try {
-      trial_violation = nlp.maxViolation(trial);
-    } catch (const std::exception&) {  // a point the terms cannot evaluate: keep the last one
+    // The least step dz with J_V dz = target - g_V: dz = J_Vᵀ μ, (J_V J_Vᵀ) μ = target - g_V. A
+    // row the step pushes out (MARM at N = 30: a collision pair 1e-8 inside its margin, outside
+    // the 1e-9 band) joins the set, onto the bound it crossed, and the step is taken again from
+    // the same point, up to kRetries times.
+    constexpr int kRetries = 3;
+    bool improved = false;
+    for (int attempt = 0; attempt <= kRetries && !improved; ++attempt) {
+      std::vector<int> index(m, -1);
+      int nv = 0;
+      for (int i = 0; i < m; ++i)
+        if (rows[i]) index[i] = nv++;
+      if (nv == 0) break;
+      std::vector<Eigen::Triplet<double>> triplets;
+      for (const auto& e : lin.jacobian)
+        if (index[e.row()] >= 0 && columns[e.col()]) triplets.emplace_back(index[e.row()], e.col(), e.value());
+      Eigen::SparseMatrix<double> A(nv, n);
+      A.setFromTriplets(triplets.begin(), triplets.end());
+      Eigen::SparseMatrix<double> normal = A * A.transpose();
+      double scale = 0.0;
+      for (int k = 0; k < nv; ++k) scale = std::max(scale, normal.coeff(k, k));
+      for (int k = 0; k < nv; ++k) normal.coeffRef(k, k) += 1e-14 * std::max(scale, 1e-300);
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(normal);
+      if (ldlt.info() != Eigen::Success) break;
+      VecX<double> rhs(nv);
+      for (int i = 0; i < m; ++i)
+        if (index[i] >= 0) rhs[index[i]] = target[i] - lin.g[i];
+      const VecX<double> dz = A.transpose() * ldlt.solve(rhs);
+      if (!dz.allFinite()) break;
+      ocp::Transcription::Point trial = clampToBounds(nlp, nlp.integrate(best, dz));
+      VecX<double> g_trial;
+      try {
+        g_trial = constraintValues(nlp, trial);
+      } catch (const std::exception&) {  // a point the terms cannot evaluate: keep the last one
+        break;
+      }
+      const double trial_violation = nlp.maxViolation(trial);
+      if (trial_violation < best_violation) {
+        best = std::move(trial);
+        best_violation = trial_violation;
+        improved = true;
+        break;
+      }
+      int joined = 0;
+      for (int i = 0; i < m; ++i) {
+        if (rows[i]) continue;
+        if (g_trial[i] < bounds.lower[i]) rows[i] = 1, target[i] = bounds.lower[i], ++joined;
+        else if (g_trial[i] > bounds.upper[i]) rows[i] = 1, target[i] = bounds.upper[i], ++joined;
+      }
+      if (joined == 0) break;
     }
-    if (!(trial_violation < best_violation)) break;
-    best = std::move(trial);
-    best_violation = trial_violation;
+    if (!improved) break;
   }
   return best;
 }

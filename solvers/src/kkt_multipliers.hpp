@@ -101,8 +101,9 @@ ocp::Transcription::Point clampToBounds(const ocp::Transcription& nlp, ocp::Tran
 /// The nearest point (least tangent step, Gauss-Newton) that meets the rows x violates: each
 /// violated row is moved onto the bound it crosses (an equality onto its value; a row on or within
 /// 1e-9 of a bound, in the units of x, onto it, so that the step does not push it out), coordinates
-/// on a bound stay, the others are clamped into their bounds. A few steps while the violation falls;
-/// returns x itself when none lowers it. An augmented Lagrangian's answer violates its active rows
+/// on a bound stay, the others are clamped into their bounds; rows a step pushes out join the set
+/// and the step is taken again. A few steps while the violation falls; returns x itself when none
+/// lowers it. An augmented Lagrangian's answer violates its active rows
 /// by about λ/μ (MARM's collision and clearance rows: 1e-7); this puts them on their bounds, as an
 /// active-set method's answer is, for a first-order change of the cost of λᵀΔg.
 ocp::Transcription::Point projectOntoViolatedRows(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,

@@ -40,11 +40,13 @@ bool knownFailure(const SolveCase& c) {
       // gave the Newton phase their curvature) to the same cheaper local optimum as rk4: 58.22496,
       // error 1.04e-2 (was: time limit after 7 outer iterations, cost 49.59).
       {"cart-pole", "ceres", "cvodes"},
-      // Converges, but too slowly for this suite's 300 s limit on a CI machine: 254 s, 65 outer /
-      // 13175 Ceres iterations, h(T) = 1.0128369 (error 6.9e-6), violation 3.0e-8 (measured
-      // 2026-12-22 with marmot solve goddard --solver ceres --integrator cvodes). Before the CVODES
-      // defects kept their curvature: the time limit at 51 outer iterations. With rk4 the same
-      // backend converges in 8.8 s (69 outer iterations). At N = 50 (below) it converges in 69 s.
+      // Infeasible (false) after 35 outer iterations, 181 s: the penalties at their cap with the
+      // CVODES defects 1e-5 off (measured 2026-12-22 with bench_ocp --problem goddard --integrator
+      // cvodes --sizes 100 --solvers ceres, the default without Ceres' projected line search).
+      // With the line search (line_search_iterations = 20) it converged, too slowly for this
+      // suite's 300 s limit on a CI machine: 254 s, 65 outer / 13175 Ceres iterations, h(T) =
+      // 1.0128369. With rk4 the same backend converges in 3.8 s (46 outer iterations). At N = 50
+      // (below) it converges in 62 s.
       {"goddard", "ceres", "cvodes", 100},
   };
   for (const Known& k : known)
@@ -70,9 +72,8 @@ std::vector<SolveCase> allSolveCases() {
       cases.push_back({"goddard", solver, integrator, 100});
       cases.push_back({"min-time-infeasible", solver, integrator, 50});
     }
-    // Ceres with CVODES on Goddard at N = 100 outlasts the 300 s limit on a CI machine (known
-    // failures): the same solve on half the grid, 69 s (measured: 20 outer / 6309 Ceres iterations,
-    // h(T) = 1.0128366).
+    // Ceres with CVODES on Goddard at N = 100 is a known failure (above): the same solve on half
+    // the grid, 62 s (measured: 22 outer iterations, h(T) = 1.0128366).
     if (integrator == "cvodes" && has("ceres")) cases.push_back({"goddard", "ceres", integrator, 50});
     if (has("nlopt")) {  // SLSQP: dense quasi-Newton, kept to a few hundred variables
       cases.push_back({"double-integrator", "nlopt", integrator, 20});

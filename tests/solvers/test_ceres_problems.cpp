@@ -85,9 +85,10 @@ std::pair<long, long> evaluationCounts(const std::string& message) {
 }
 
 TEST(CeresProblems, BoundedStepsAreJudgedOnValuesAlone) {
-  // With bounds Ceres line-searches every trust-region step; with cubic interpolation it takes the
-  // Jacobian at each trial point, also at the steps it then rejects. The default (quadratic) takes
-  // values there and a Jacobian only where a step is accepted: same optimum, fewer Jacobians.
+  // With bounds Ceres 2.1 can line-search every trust-region step; with cubic interpolation it
+  // takes the Jacobian at each trial point, also at the steps it then rejects; quadratic takes
+  // values there and a Jacobian only where a step is accepted: same optimum, fewer Jacobians. The
+  // default runs no line search: the trial point's value alone judges the step.
   Problem p(1);
   p.setTimeStep(1.0);
   auto x = p.addSingle("x", 2);
@@ -98,9 +99,12 @@ TEST(CeresProblems, BoundedStepsAreJudgedOnValuesAlone) {
                   r[1] = 1.0 - in[0][0];
                 }));
   std::map<std::string, std::pair<long, long>> counts;
-  for (const std::string interpolation : {"quadratic", "cubic"}) {
+  for (const std::string interpolation : {"quadratic", "cubic", "none"}) {
     CeresSettings s;
-    s.line_search_interpolation = interpolation;
+    if (interpolation != "none") {
+      s.line_search_interpolation = interpolation;
+      s.line_search_iterations = 20;
+    }
     const Result r = makeCeresSolver(s)->solve(p, Options{});
     ASSERT_EQ(r.status, Status::Converged) << interpolation << ": " << r.message;
     EXPECT_NEAR(r.solution["x"][0][0], 1.0, 1e-6) << interpolation;
@@ -111,6 +115,8 @@ TEST(CeresProblems, BoundedStepsAreJudgedOnValuesAlone) {
   }
   EXPECT_GT(counts["quadratic"].first, 0) << "trial points evaluated without Jacobians";
   EXPECT_LT(counts["quadratic"].second, counts["cubic"].second);
+  EXPECT_GT(counts["none"].first, 0) << "trial points evaluated without Jacobians";
+  EXPECT_LT(counts["none"].second, counts["cubic"].second);
 }
 
 Problem hs071() {
@@ -202,6 +208,7 @@ TEST(CeresProblems, BadSettingsAreRejectedByName) {
   };
   const std::vector<std::pair<std::string, std::function<void(CeresSettings&)>>> out_of_range = {
       {"max_bound_passes", [](CeresSettings& c) { c.max_bound_passes = -1; }},
+      {"line_search_iterations", [](CeresSettings& c) { c.line_search_iterations = -1; }},
       {"warm_start_penalty", [](CeresSettings& c) { c.warm_start_penalty = 0.0; }},
       {"newton_violation", [](CeresSettings& c) { c.newton_violation = -1.0; }},
       {"newton_max_iterations", [](CeresSettings& c) { c.newton_max_iterations = 0; }},

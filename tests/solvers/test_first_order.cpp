@@ -102,6 +102,32 @@ TEST(ProjectOntoViolatedRows, PutsAnAugmentedLagrangianAnswerOnItsRows) {
   EXPECT_EQ(projectOntoViolatedRows(nlq, at_bound, constraintBounds(nlq))[0], at_bound[0]);
 }
 
+TEST(ProjectOntoViolatedRows, TakesInTheRowsItsStepPushesOut) {
+  // x >= 1 violated by 0.1 at (0.9, 0); 10 x - y <= 9.05 inside by 0.05, so not in the first set.
+  // The least step onto x >= 1 alone, (0.1, 0), pushes the second row 0.95 out: worse than the
+  // start. With the second row taken in, the step (0.1, 0.95) meets both: x = 1, 10 x - y = 9.05.
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 2);
+  p.addResidual("distance", NodeSet::initial(), {x}, ocp::makeTerm(2, [](const auto& in, auto r) {
+                  r[0] = in[0][0];
+                  r[1] = in[0][1];
+                }));
+  p.addConstraint("x_min", NodeSet::initial(), {x}, ocp::makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0]; }),
+                  Eigen::Matrix<double, 1, 1>(1.0), Eigen::Matrix<double, 1, 1>(kInf));
+  p.addConstraint("steep", NodeSet::initial(), {x},
+                  ocp::makeTerm(1, [](const auto& in, auto g) { g[0] = 10.0 * in[0][0] - in[0][1]; }),
+                  Eigen::Matrix<double, 1, 1>(-kInf), Eigen::Matrix<double, 1, 1>(9.05));
+  const ocp::Transcription nlp(p);
+  ocp::Transcription::Point pt = nlp.initialPoint();
+  pt[0] = Eigen::Vector2d(0.9, 0.0);
+  ASSERT_NEAR(nlp.maxViolation(pt), 0.1, 1e-15);
+  const ocp::Transcription::Point on = projectOntoViolatedRows(nlp, pt, constraintBounds(nlp));
+  EXPECT_LE(nlp.maxViolation(on), 1e-12);
+  EXPECT_NEAR(on[0][0], 1.0, 1e-12);
+  EXPECT_NEAR(on[0][1], 0.95, 1e-12);
+}
+
 /// A backend that claims convergence wherever it starts: Solver::solve must not believe it.
 class ClaimsConvergenceAtItsStart : public Solver {
  public:

@@ -122,9 +122,11 @@ VecX<double> closestPosture(const std::shared_ptr<const Model>& model, const std
   // follow the backend's defaults (with penalty growth 3 the single stance's best start posture
   // went from 0.688 to 1.30 of the efforts; the Newton acceleration came later; with the
   // quadratic line search, 0.69 -> 1.20; projected onto its violated rows, the registry's single
-  // stance moved from 0.040876 to 0.041742).
+  // stance moved from 0.040876 to 0.041742). Ceres' projected line search stays on here (20 steps,
+  // Ceres' default), as it was when these searches were measured.
   solvers::CeresSettings settings;
   settings.line_search_interpolation = "cubic";
+  settings.line_search_iterations = 20;
   settings.penalty_growth = 10.0;
   settings.max_bound_passes = 0;
   settings.warm_start_penalty = settings.initial_penalty;

@@ -74,12 +74,18 @@ struct CeresSettings {
   /// "dense_qr" or "dense_normal_cholesky" (small problems only).
   std::string linear_solver = "sparse_normal_cholesky";
   /// Interpolation of the projected line search Ceres runs on every trust-region step of a problem
-  /// with bounds: "quadratic" (default) or "bisection" evaluate only values at the trial points;
+  /// with bounds, when line_search_iterations > 0: "quadratic" (default) or "bisection" evaluate
+  /// only values at the trial points;
   /// "cubic" (Ceres' default) evaluates the Jacobian there too, also at steps the trust region then
   /// rejects. The step is the same unless the full step fails Armijo's test, but the values then
   /// come from the double evaluation, which rounds differently from the Jets' values (measured: the
   /// MARM 1 g path 30 -> 39 outer iterations to the same KKT point, each 1.3x cheaper).
   std::string line_search_interpolation = "quadratic";
+  /// Steps of the projected Armijo line search Ceres 2.1 runs along every trust-region step of a
+  /// problem with bounds (Ceres' own comment calls it "not terribly effective"); 0 (default): none,
+  /// the step is projected onto the bounds and judged by the trust-region ratio alone. On MARM the
+  /// search never shortened a step and took 2/3 of each inner solve's time (docs/benchmarks.md).
+  int line_search_iterations = 0;
   /// Called after every inner solve (monitoring, benchmarks).
   std::function<void(const CeresInnerSolve&)> on_inner_solve;
 };
