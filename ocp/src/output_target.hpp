@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "marmot/ocp/solution.hpp"
 #include "marmot/ocp/trajectory_io.hpp"
@@ -17,10 +18,11 @@ namespace marmot::ocp::detail {
 /// its components' size on each node its kind has (trajectory_io.cpp).
 void checkSolutionShape(const Solution& s, const std::string& writer);
 
-/// Throws std::invalid_argument "<writer>: ..." unless every bound of `metadata` names a column
-/// "variable.component" of the solution and is an interval: no NaN, lower <= upper
+/// Throws std::invalid_argument "<writer>: ..." unless every bound of `metadata` names one of
+/// `columns` but time (trajectoryColumns) and is an interval: no NaN, lower <= upper
 /// (trajectory_io.cpp).
-void checkBounds(const Solution& s, const TrajectoryMetadata& metadata, const std::string& writer);
+void checkBounds(const std::vector<TrajectoryColumn>& columns, const TrajectoryMetadata& metadata,
+                 const std::string& writer);
 
 /// Throws std::runtime_error "cannot write <what> '<path>': it exists and is a FIFO, not a regular
 /// file" when `path` is taken by anything but a regular file: a rename would replace a FIFO, a

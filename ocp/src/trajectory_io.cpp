@@ -316,8 +316,8 @@ std::vector<TrajectoryColumn> trajectoryColumns(const Solution& s, const Traject
   return columns;
 }
 
-void detail::checkBounds(const Solution& s, const TrajectoryMetadata& metadata, const std::string& writer) {
-  const std::vector<TrajectoryColumn> columns = trajectoryColumns(s, metadata);
+void detail::checkBounds(const std::vector<TrajectoryColumn>& columns, const TrajectoryMetadata& metadata,
+                         const std::string& writer) {
   for (const auto& [name, b] : metadata.bounds) {
     if (!namesAColumn(columns, name)) throw std::invalid_argument(writer + ": a bound names '" + name + "', not a column of the solution");
     if (std::isnan(b.lower) || std::isnan(b.upper) || b.lower > b.upper)
@@ -361,7 +361,7 @@ void writeTrajectory(const std::string& path, const Solution& s, const Trajector
     for (std::size_t j = 0; j < i; ++j)
       if (columns[i].name == columns[j].name)
         throw std::invalid_argument("writeTrajectory: two columns are named '" + columns[i].name + "'");
-  detail::checkBounds(s, metadata, "writeTrajectory");
+  detail::checkBounds(columns, metadata, "writeTrajectory");
 
   // --- CSV ---
   std::string csv;

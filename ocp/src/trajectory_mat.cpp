@@ -143,7 +143,7 @@ std::string matlabName(const std::string& variable) {
 
 void writeTrajectoryMat(const std::string& path, const Solution& s, const TrajectoryMetadata& metadata) {
   detail::checkSolutionShape(s, "writeTrajectoryMat");
-  detail::checkBounds(s, metadata, "writeTrajectoryMat");
+  detail::checkBounds(trajectoryColumns(s, metadata), metadata, "writeTrajectoryMat");
   const std::size_t nv = s.variable_names.size();
   std::vector<std::string> names;
   for (std::size_t v = 0; v < nv; ++v) {
@@ -161,22 +161,22 @@ void writeTrajectoryMat(const std::string& path, const Solution& s, const Trajec
   std::vector<std::pair<std::string, MatVar>> components, kinds, units, bounds, outputs;
   for (std::size_t v = 0; v < nv; ++v) {
     components.emplace_back(names[v], cellOfText(names[v], s.component_names[v]));
-    // [lower, upper] per component, ±Inf where the problem sets none (the sidecar's `bounds`).
-    const Eigen::Index n = static_cast<Eigen::Index>(s.component_names[v].size());
-    MatX<double> interval(n, 2);
-    for (Eigen::Index c = 0; c < n; ++c) {
-      const auto it = metadata.bounds.find(s.variable_names[v] + "." + s.component_names[v][c]);
-      const ColumnBound b = it == metadata.bounds.end() ? ColumnBound{} : it->second;
-      interval(c, 0) = b.lower;
-      interval(c, 1) = b.upper;
+    kinds.emplace_back(names[v], text(names[v], toString(s.variable_kinds[v])));
+    // Per component its unit ("" where none) and [lower, upper] (±Inf where the problem sets none),
+    // by the column name "variable.component" the sidecar uses.
+    const std::vector<std::string>& comps = s.component_names[v];
+    std::vector<std::string> unit;
+    MatX<double> interval(static_cast<Eigen::Index>(comps.size()), 2);
+    for (std::size_t c = 0; c < comps.size(); ++c) {
+      const std::string column = s.variable_names[v] + "." + comps[c];
+      const auto u = metadata.units.find(column);
+      unit.push_back(u == metadata.units.end() ? std::string() : u->second);
+      const auto b = metadata.bounds.find(column);
+      const ColumnBound bound = b == metadata.bounds.end() ? ColumnBound{} : b->second;
+      interval(static_cast<Eigen::Index>(c), 0) = bound.lower;
+      interval(static_cast<Eigen::Index>(c), 1) = bound.upper;
     }
     bounds.emplace_back(names[v], doubleMatrix(names[v], interval));
-    kinds.emplace_back(names[v], text(names[v], toString(s.variable_kinds[v])));
-    std::vector<std::string> unit;
-    for (const std::string& c : s.component_names[v]) {
-      const auto it = metadata.units.find(s.variable_names[v] + "." + c);
-      unit.push_back(it == metadata.units.end() ? std::string() : it->second);
-    }
     units.emplace_back(names[v], cellOfText(names[v], unit));
   }
   std::vector<std::string> output_names;

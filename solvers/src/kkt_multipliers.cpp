@@ -437,19 +437,19 @@ ocp::Transcription::Point projectOntoViolatedRows(const ocp::Transcription& nlp,
       const VecX<double> dz = A.transpose() * ldlt.solve(rhs);
       if (!dz.allFinite()) break;
       ocp::Transcription::Point trial = clampToBounds(nlp, nlp.integrate(best, dz));
-      VecX<double> g_trial;
+      double trial_violation = 0.0;
       try {
-        g_trial = constraintValues(nlp, trial);
+        trial_violation = nlp.maxViolation(trial);
       } catch (const std::exception&) {  // a point the terms cannot evaluate: keep the last one
         break;
       }
-      const double trial_violation = nlp.maxViolation(trial);
       if (trial_violation < best_violation) {
         best = std::move(trial);
         best_violation = trial_violation;
         improved = true;
         break;
       }
+      const VecX<double> g_trial = constraintValues(nlp, trial);  // evaluated above: it does not throw
       int joined = 0;
       for (int i = 0; i < m; ++i) {
         if (rows[i]) continue;
