@@ -3,7 +3,8 @@
 marmot_add_test(test_problems_construction SOURCES test_construction.cpp LIBS marmot::problems)
 marmot_add_test(test_problems_solve SOURCES test_solve.cpp LIBS marmot::problems)
 find_package(nlohmann_json 3 REQUIRED)  # sidecars edited by the corrupt-file cases
-marmot_add_test(test_trajectory_io SOURCES test_trajectory_io.cpp LIBS marmot::ocp PkgConfig::MATIO nlohmann_json::nlohmann_json)  # MAT files read back with matio
+marmot_add_test(test_trajectory_io SOURCES test_trajectory_io.cpp LIBS marmot::ocp nlohmann_json::nlohmann_json)
+marmot_add_test(test_trajectory_mat SOURCES test_trajectory_mat.cpp LIBS marmot::ocp PkgConfig::MATIO)  # MAT files read back with matio
 # `marmot report`'s figures on trajectories made in-process (a MARM single stance, a double
 # integrator) and corrupted: missing or renamed columns, NaN values, joints beyond their limits.
 marmot_add_test(test_trajectory_report SOURCES test_trajectory_report.cpp LIBS marmot::problems)
