@@ -28,6 +28,7 @@ inline void parseCeresSettings(const std::string& text, marmot::solvers::CeresSe
     else if (key == "newton_max_iterations") s.newton_max_iterations = std::stoi(value);
     else if (key == "line_search_iterations") s.line_search_iterations = std::stoi(value);
     else if (key == "linear_solver") s.linear_solver = value;
+    else if (key == "final_phase") s.final_phase = value;
     else if (key == "line_search_interpolation") s.line_search_interpolation = value;
     else throw std::invalid_argument("--ceres: unknown setting '" + key + "'");
   }

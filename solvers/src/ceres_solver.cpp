@@ -16,11 +16,14 @@
 // updated from the gradient there and Ceres solves again with the same multipliers and penalties
 // (at most CeresSettings::max_bound_passes times per outer iteration).
 //
-// Newton acceleration (flat_kkt_newton.hpp; Birgin & Martínez 2008): after an outer iteration whose
-// violation is at most CeresSettings::newton_violation, and at a nearly feasible start, Newton's
-// method on the KKT system of the active set the PHR multipliers name, with the exact Hessian of
-// the Lagrangian; its point is taken only if it is a KKT point of the whole problem within the
-// tolerances (then Converged), otherwise the outer loop goes on from its own iterate.
+// Final phase (CeresSettings::newton_acceleration, final_phase): after an outer iteration whose
+// violation is at most CeresSettings::newton_violation, and at a nearly feasible start, a
+// second-order method with the exact Hessian of the Lagrangian from the iterate and its PHR
+// multipliers: a primal-dual interior-point phase over every row and bound (flat_interior_point.hpp,
+// the default), or Newton's method on the KKT system of the active set the multipliers name
+// (flat_kkt_newton.hpp; Birgin & Martínez 2008). Its point is taken only if it is a KKT point of
+// the whole problem within the tolerances (then Converged), otherwise the outer loop goes on from
+// its own iterate.
 //
 // Start: λ = 0, μ = initial_penalty; a start that is nearly feasible (a warm start) gets
 // least-squares multipliers, μ = warm_start_penalty and its active bounds locked.
@@ -52,6 +55,7 @@
 #include "ceres_manifold.hpp"
 #include "kkt_multipliers.hpp"
 #include "ceres_terms.hpp"
+#include "flat_interior_point.hpp"
 #include "flat_kkt_newton.hpp"
 #include "marmot/solvers/backends.hpp"
 #include "marmot/solvers/ceres_solver.hpp"
@@ -104,6 +108,8 @@ void checkSettings(const CeresSettings& s) {
   if (s.line_search_iterations < 0) fail("line_search_iterations must be >= 0");
   if (!(s.newton_violation >= 0.0)) fail("newton_violation must be >= 0");
   if (s.newton_max_iterations < 1) fail("newton_max_iterations must be >= 1");
+  if (s.final_phase != "newton" && s.final_phase != "interior_point")
+    fail("final_phase must be 'newton' or 'interior_point', not '" + s.final_phase + "'");
   linearSolverType(s.linear_solver);
   interpolationType(s.line_search_interpolation);
 }
@@ -255,18 +261,34 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   ocp::Transcription::Point newton_from;  // the iterate an accepted Newton phase started from
   double newton_next_violation = settings_.newton_violation;
   auto tryNewton = [&](const VecX<double>& lambda) {
-    detail::KktNewtonSettings ks;
-    ks.constraint_tolerance = tol;
-    ks.optimality_tolerance = options.optimality_tolerance;
-    ks.max_iterations = settings_.newton_max_iterations;
-    ks.threads = std::max(1, options.threads);
-    ks.time_left = [&] { return options.max_time_s - elapsed(); };
-    if (options.verbosity >= 3) ks.log = &log;
-    const detail::KktNewtonResult r = detail::kktNewton(nlp, x, lambda, bounds, ks);
+    detail::KktNewtonResult r;
+    if (settings_.final_phase == "interior_point") {
+      detail::InteriorPointSettings is;
+      is.constraint_tolerance = tol;
+      is.optimality_tolerance = options.optimality_tolerance;
+      is.threads = std::max(1, options.threads);
+      is.time_left = [&] { return options.max_time_s - elapsed(); };
+      if (options.verbosity >= 3) is.log = &log;
+      detail::InteriorPointResult ip = detail::interiorPointPhase(nlp, x, lambda, bounds, is);
+      r.accepted = ip.accepted;
+      r.iterations = ip.iterations;
+      r.outcome = ip.outcome;
+      r.stationarity = ip.stationarity;
+      r.x = std::move(ip.x);
+    } else {
+      detail::KktNewtonSettings ks;
+      ks.constraint_tolerance = tol;
+      ks.optimality_tolerance = options.optimality_tolerance;
+      ks.max_iterations = settings_.newton_max_iterations;
+      ks.threads = std::max(1, options.threads);
+      ks.time_left = [&] { return options.max_time_s - elapsed(); };
+      if (options.verbosity >= 3) ks.log = &log;
+      r = detail::kktNewton(nlp, x, lambda, bounds, ks);
+    }
     ++newton_attempts;
     newton_steps += r.iterations;
     newton_outcome = r.outcome;
-    if (debug) log << "[ceres] newton: " << r.outcome << "\n";
+    if (debug) log << "[ceres] " << settings_.final_phase << ": " << r.outcome << "\n";
     if (!r.accepted) return false;
     newton_from = x;
     x = r.x;
@@ -300,7 +322,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     if (options.verbosity >= 1) printIteration(log, rec);
     result.iterations = k + 1;
     result.status = Status::Converged;
-    return "converged (Newton on the active set: " + newton_outcome + ")";
+    return "converged (final phase, " + settings_.final_phase + ": " + newton_outcome + ")";
   };
 
   if (model.residual_blocks == 0) {
@@ -520,7 +542,8 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
       << " coordinates on an active bound; " << counts.values
       << " value and " << counts.jacobians << " Jacobian evaluations of the terms";
   if (newton_attempts > 0)
-    msg << "; Newton on the active set: " << newton_attempts << " tries, " << newton_steps << " steps, last: " << newton_outcome;
+    msg << "; final phase (" << settings_.final_phase << "): " << newton_attempts << " tries, " << newton_steps
+        << " steps, last: " << newton_outcome;
   msg << "; last Ceres solve: " << last_report;
   result.message = msg.str();
   return result;

@@ -1,8 +1,5 @@
 #include "flat_kkt_newton.hpp"
 
-#include <Eigen/SparseCore>
-#include <Eigen/SparseCholesky>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "flat_kkt_factor.hpp"
 #include "flat_nlp.hpp"
 
 namespace marmot::solvers::detail {
@@ -217,33 +215,8 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
         if (free_index[j] >= 0) rhs[free_index[j]] = -e.dual[j];
       for (int i = 0; i < m; ++i)
         if (active_index[i] >= 0) rhs[nf + active_index[i]] = -(e.c[i] - target(i));
-      const auto& hr = flat.hessianRows();
-      const auto& hc = flat.hessianCols();
-      for (int k = 0; k < hess.size(); ++k) {
-        const int r = hr[k], c = hc[k];
-        const int fr = free_index[r], fc = free_index[c];
-        if (fr >= 0 && fc >= 0) {
-          triplets.emplace_back(fr, fc, hess[k]);
-          if (r != c) triplets.emplace_back(fc, fr, hess[k]);
-        } else if (fr >= 0) {
-          rhs[fr] -= hess[k] * dz_fixed[c];
-        } else if (fc >= 0) {
-          rhs[fc] -= hess[k] * dz_fixed[r];
-        }
-      }
-      const auto& jr = flat.jacobianRows();
-      const auto& jc = flat.jacobianCols();
-      for (std::size_t k = 0; k < jr.size(); ++k) {
-        const int a = active_index[jr[k]];
-        if (a < 0) continue;
-        const int f = free_index[jc[k]];
-        if (f >= 0) {
-          triplets.emplace_back(nf + a, f, e.jac[k]);
-          triplets.emplace_back(f, nf + a, e.jac[k]);
-        } else {
-          rhs[nf + a] -= e.jac[k] * dz_fixed[jc[k]];
-        }
-      }
+      scatterKkt(flat.hessianRows(), flat.hessianCols(), hess, flat.jacobianRows(), flat.jacobianCols(), e.jac,
+                 free_index, active_index, nf, dz_fixed, triplets, rhs);
       for (int f = 0; f < nf; ++f) triplets.emplace_back(f, f, 0.0);  // the shift's place
       for (int a = 0; a < ma; ++a) triplets.emplace_back(nf + a, nf + a, -s.dual_regularization);
       Eigen::SparseMatrix<double> kkt(nf + ma, nf + ma);
@@ -252,32 +225,13 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
       // positive and ma negative eigenvalues (the Hessian positive definite on the active rows'
       // null space); otherwise shift the Hessian by δ I. Flat directions of the cost (a wrench the
       // contacts do not see, a yaw nothing fixes) would otherwise send the step to infinity.
-      Eigen::SparseMatrix<double> shift(nf + ma, nf + ma);
-      {
-        std::vector<Eigen::Triplet<double>> diag;
-        for (int f = 0; f < nf; ++f) diag.emplace_back(f, f, 1.0);
-        shift.setFromTriplets(diag.begin(), diag.end());
-      }
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
-      double delta = 0.0;
-      bool inertia_ok = false;
-      for (int trial = 0; trial < 60; ++trial) {
-        ldlt.compute(delta > 0.0 ? Eigen::SparseMatrix<double>(kkt + delta * shift) : kkt);
-        if (ldlt.info() == Eigen::Success) {
-          const VecX<double> d = ldlt.vectorD();
-          if ((d.array() > 0.0).count() == nf && (d.array() < 0.0).count() == ma) {
-            inertia_ok = true;
-            break;
-          }
-        }
-        if (delta == 0.0) delta = last_shift > 0.0 ? std::max(1e-20, last_shift / 3.0) : 1e-4;
-        else delta *= last_shift > 0.0 ? 8.0 : 100.0;
-        if (delta > 1e10) break;
-      }
-      if (!inertia_ok) {
+      InertiaCorrectedLdlt factor;
+      if (!factorWithInertia(kkt, nf, ma, last_shift, factor)) {
         failure = "no Hessian shift up to 1e10 gives the KKT matrix a minimiser's inertia";
         break;
       }
+      const double delta = factor.shift;
+      const auto& ldlt = factor.ldlt;
       last_shift = delta;
       const VecX<double> sol = ldlt.solve(rhs);
       if (!sol.allFinite()) {

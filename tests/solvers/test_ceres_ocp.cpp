@@ -148,7 +148,7 @@ TEST(CeresOcp, NewtonAccelerationLandsOnTheDiscreteOptimum) {
     const char* which = min_time ? "minimum time" : "minimum effort";
     ASSERT_EQ(plain.status, Status::Converged) << which << ": " << plain.message;
     ASSERT_EQ(newton.status, Status::Converged) << which << ": " << newton.message;
-    EXPECT_NE(newton.message.find("Newton on the active set"), std::string::npos) << newton.message;
+    EXPECT_NE(newton.message.find("converged (final phase"), std::string::npos) << newton.message;
     // Minimum effort is strictly convex: Newton lands on the optimum (2e-13 measured; the
     // multiplier updates alone stop 2.3e-7 away). Minimum time is degenerate (the Hessian is zero
     // in the inputs, which sit on their bounds): 1e-8 on T (8.6e-10 measured).

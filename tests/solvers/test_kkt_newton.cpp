@@ -18,13 +18,8 @@ using ocp::Problem;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+using test::pointAt;
 using test::quadraticWithTwoRows;
-
-ocp::Transcription::Point pointAt(const ocp::Transcription& nlp, double x, double y) {
-  ocp::Transcription::Point pt = nlp.initialPoint();
-  pt[0] = Eigen::Vector2d(x, y);
-  return pt;
-}
 
 KktNewtonSettings tight() {
   KktNewtonSettings s;
@@ -131,15 +126,7 @@ TEST(KktNewton, HalvesAStepTheTermsCannotEvaluate) {
   // min x - log x + y  s.t.  y = 1: x* = 1 (f' = 1 - 1/x), λ = -1. Newton's step from x is
   // x (1 - x): from 3.5 it lands on -5.25, where the cost throws (as a failed integration or a
   // negative mass would). Halved twice it lands on 1.3125, and Newton goes on from there.
-  Problem p(1);
-  p.setTimeStep(1.0);
-  auto x = p.addSingle("x", 2);
-  p.addCost("barrier", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto c) {
-              using std::log;
-              if (!(in[0][0] > 0.0)) throw std::domain_error("log of a non-positive x");
-              c[0] = in[0][0] - log(in[0][0]) + in[0][1];
-            }));
-  p.addEquality("y_is_one", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][1] - 1.0; }));
+  const Problem p = test::logBarrierWithEquality();
   const ocp::Transcription nlp(p);
   KktNewtonSettings s = tight();
   const KktNewtonResult r = kktNewton(nlp, pointAt(nlp, 3.5, 1.0), VecX<double>::Constant(1, -1.0),

@@ -1,0 +1,444 @@
+#include "flat_interior_point.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include "flat_kkt_factor.hpp"
+#include "flat_kkt_newton.hpp"
+#include "flat_nlp.hpp"
+
+namespace marmot::solvers::detail {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string sci(double v) {
+  std::ostringstream s;
+  s.precision(2);
+  s << std::scientific << v;
+  return s.str();
+}
+
+enum class RowKind : signed char { Free, Equality, Inequality };
+
+/// The iterate's slacks and multipliers (the primal point itself lives in the FlatNlp's reference).
+struct IterateState {
+  VecX<double> s, y, vl, vu;  ///< per row: slack, multiplier, bound multipliers of the slack
+  VecX<double> zl, zu, wl, wu;  ///< per coordinate: distance to its relaxed bounds, their multipliers
+};
+
+/// Largest α in (0, 1] with value + α step >= (1 - τ) value wherever step < 0 (value > 0).
+double fractionToBoundary(const VecX<double>& value, const VecX<double>& step, double tau, double alpha) {
+  for (Eigen::Index k = 0; k < value.size(); ++k)
+    if (step[k] < 0.0 && std::isfinite(value[k])) alpha = std::min(alpha, -tau * value[k] / step[k]);
+  return alpha;
+}
+
+}  // namespace
+
+InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp::Transcription::Point& x0,
+                                       const VecX<double>& lambda0, const ConstraintBounds& bounds,
+                                       const InteriorPointSettings& st) {
+  InteriorPointResult result;
+  const int m = static_cast<int>(bounds.lower.size());
+  FlatNlp flat(nlp, clampToBounds(nlp, x0));
+  flat.setThreads(st.threads);
+  flat.setExactResidualHessian(true);
+  const int n = flat.numVariables();
+  const auto& jr = flat.jacobianRows();
+  const auto& jc = flat.jacobianCols();
+  const auto& hr = flat.hessianRows();
+  const auto& hc = flat.hessianCols();
+
+  // Rows: equalities, inequalities (a slack each), rows without a finite bound (left out).
+  std::vector<RowKind> kind(m, RowKind::Free);
+  std::vector<int> row_index(m, -1);
+  int ma = 0;
+  for (int i = 0; i < m; ++i) {
+    if (bounds.lower[i] == bounds.upper[i]) kind[i] = RowKind::Equality;
+    else if (std::isfinite(bounds.lower[i]) || std::isfinite(bounds.upper[i])) kind[i] = RowKind::Inequality;
+    if (kind[i] != RowKind::Free) row_index[i] = ma++;
+  }
+  // Coordinates: held (lower == upper) or free with relaxed bounds.
+  std::vector<int> free_index(n, -1);
+  int nf = 0;
+  for (int j = 0; j < n; ++j)
+    if (flat.variableLower()[j] != flat.variableUpper()[j]) free_index[j] = nf++;
+
+  // Initial barrier and push: rows and coordinates start μ0/|multiplier| inside their bounds (on the
+  // central path for the active ones), at most 1e-3 max(1, |bound|).
+  const VecX<double> zero = VecX<double>::Zero(n);
+  VecX<double> c0(m), grad0(n);
+  flat.objective(zero.data(), grad0.data());
+  VecX<double> jac(flat.numJacobianEntries());
+  if (m > 0) flat.jacobianValues(zero.data(), jac.data(), c0.data());
+  VecX<double> dual0 = grad0;
+  for (std::size_t k = 0; k < jr.size(); ++k) dual0[jc[k]] += jac[k] * lambda0[jr[k]];
+  // μ0 a tenth of the constraint tolerance: the barrier then holds an active row about μ/λ inside
+  // its bound, within the accuracy asked for, so the first steps stay near the augmented
+  // Lagrangian's point. Larger starts (1e-5, or the start's violation) send the first steps to the
+  // central path of a distant μ (MARM 1 g: dual 1e3, primal 80 after 40 steps, from 6.6 and 0.19).
+  double mu = st.initial_barrier > 0.0 ? st.initial_barrier : 0.1 * st.constraint_tolerance;
+  const double mu_min = st.optimality_tolerance / 11.0;  // Ipopt: tol / (barrier_tol_factor + 1)
+  auto push = [&](double multiplier, double bound) {
+    const double scale = std::max(1.0, std::abs(bound));
+    return std::clamp(mu / std::max(multiplier, 1e-12), 1e-10 * scale, 1e-3 * scale);
+  };
+
+  IterateState w;
+  w.s = VecX<double>::Zero(m);
+  w.y = VecX<double>::Zero(m);
+  w.vl = VecX<double>::Zero(m);
+  w.vu = VecX<double>::Zero(m);
+  for (int i = 0; i < m; ++i) {
+    if (kind[i] == RowKind::Free) continue;
+    w.y[i] = lambda0[i];
+    if (kind[i] == RowKind::Equality) continue;
+    const double l = bounds.lower[i], u = bounds.upper[i];
+    double lo = std::isfinite(l) ? l + push(-lambda0[i], l) : -kInf;
+    double hi = std::isfinite(u) ? u - push(lambda0[i], u) : kInf;
+    if (lo > hi) lo = hi = 0.5 * (l + u);
+    w.s[i] = std::clamp(c0[i], lo, hi);
+    // The bound multipliers take the row's multiplier (so that −y − v_l + v_u starts near 0) plus
+    // their share of the barrier.
+    if (std::isfinite(l)) w.vl[i] = std::max(-lambda0[i], 0.0) + mu / (w.s[i] - l);
+    if (std::isfinite(u)) w.vu[i] = std::max(lambda0[i], 0.0) + mu / (u - w.s[i]);
+  }
+  // Coordinates on (or nearly on) a bound move inward by their push before the first step.
+  VecX<double> dz0 = VecX<double>::Zero(n);
+  for (int j = 0; j < n; ++j) {
+    if (free_index[j] < 0) continue;
+    const double lo = flat.variableLower()[j], hi = flat.variableUpper()[j];  // offsets from z = 0
+    double target = 0.0;
+    if (std::isfinite(lo)) target = std::max(target, lo + push(dual0[j], lo));
+    if (std::isfinite(hi)) target = std::min(target, hi - push(-dual0[j], hi));
+    if (std::isfinite(lo) && std::isfinite(hi) && target < lo) target = 0.5 * (lo + hi);
+    dz0[j] = target;
+  }
+  flat.recentre(dz0);
+  w.zl = VecX<double>::Constant(n, kInf);
+  w.zu = VecX<double>::Constant(n, kInf);
+  w.wl = VecX<double>::Zero(n);
+  w.wu = VecX<double>::Zero(n);
+  for (int j = 0; j < n; ++j) {
+    if (free_index[j] < 0) continue;
+    const double lo = flat.variableLower()[j], hi = flat.variableUpper()[j];
+    if (std::isfinite(lo)) w.zl[j] = st.bound_relaxation - lo, w.wl[j] = std::max(dual0[j], 0.0) + mu / w.zl[j];
+    if (std::isfinite(hi)) w.zu[j] = hi + st.bound_relaxation, w.wu[j] = std::max(-dual0[j], 0.0) + mu / w.zu[j];
+  }
+
+  VecX<double> grad(n), c(m), dual(n);
+  double first_error = -1.0, last_shift = 0.0;
+  std::string failure;
+  bool converged = false;
+  // The step last taken, to halve it when the next point does not evaluate.
+  IterateState before;
+  VecX<double> last_dz;
+  IterateState last_step;
+  double last_ap = 0.0, last_ad = 0.0;
+  int halvings = 0;
+  auto apply = [&](const IterateState& from, const IterateState& d, double ap, double ad) {
+    w.s = from.s + ap * d.s;
+    w.y = from.y + ap * d.y;
+    w.zl = from.zl + ap * d.zl;
+    w.zu = from.zu + ap * d.zu;
+    w.vl = from.vl + ad * d.vl;
+    w.vu = from.vu + ad * d.vu;
+    w.wl = from.wl + ad * d.wl;
+    w.wu = from.wu + ad * d.wu;
+  };
+
+  for (int it = 0;; ++it) {
+    try {
+      flat.objective(zero.data(), grad.data());
+      if (m > 0) flat.jacobianValues(zero.data(), jac.data(), c.data());
+    } catch (const std::exception& err) {
+      if (last_ap > 0.0 && halvings < st.max_halvings) {
+        ++halvings;
+        flat.recentre(-0.5 * last_ap * last_dz);
+        last_ap *= 0.5;
+        last_ad *= 0.5;
+        apply(before, last_step, last_ap, last_ad);
+        --it;
+        continue;
+      }
+      failure = std::string("evaluation failed after ") + std::to_string(it) + " steps: " + err.what();
+      break;
+    }
+    halvings = 0;
+    dual = grad;
+    for (std::size_t k = 0; k < jr.size(); ++k) dual[jc[k]] += jac[k] * w.y[jr[k]];
+
+    // Errors of the barrier problem (μ) and of the original one (μ = 0), scaled as Ipopt scales them.
+    double dual_err = 0.0, primal_err = 0.0, comp0 = 0.0, multiplier_sum = 0.0, bound_sum = 0.0;
+    int worst_row = -1, counted = 0, bound_count = 0;
+    for (int j = 0; j < n; ++j) {
+      if (free_index[j] < 0) {
+        primal_err = std::max(primal_err, std::abs(flat.variableLower()[j]));
+        continue;
+      }
+      dual_err = std::max(dual_err, std::abs(dual[j] - w.wl[j] + w.wu[j]));
+      for (double mult : {w.wl[j], w.wu[j]})
+        if (mult > 0.0) bound_sum += mult, ++bound_count;
+      if (w.wl[j] > 0.0) comp0 = std::max(comp0, w.wl[j] * w.zl[j]);
+      if (w.wu[j] > 0.0) comp0 = std::max(comp0, w.wu[j] * w.zu[j]);
+    }
+    for (int i = 0; i < m; ++i) {
+      if (kind[i] == RowKind::Free) continue;
+      multiplier_sum += std::abs(w.y[i]), ++counted;
+      const double r = kind[i] == RowKind::Equality ? c[i] - bounds.lower[i] : c[i] - w.s[i];
+      if (std::abs(r) > primal_err) primal_err = std::abs(r), worst_row = i;
+      if (kind[i] != RowKind::Inequality) continue;
+      dual_err = std::max(dual_err, std::abs(-w.y[i] - w.vl[i] + w.vu[i]));
+      for (double mult : {w.vl[i], w.vu[i]})
+        if (mult > 0.0) bound_sum += mult, ++bound_count;
+      if (w.vl[i] > 0.0) comp0 = std::max(comp0, w.vl[i] * (w.s[i] - bounds.lower[i]));
+      if (w.vu[i] > 0.0) comp0 = std::max(comp0, w.vu[i] * (bounds.upper[i] - w.s[i]));
+    }
+    const double s_max = 100.0;
+    const double s_d = std::max(s_max, (multiplier_sum + bound_sum) / std::max(1, counted + bound_count)) / s_max;
+    const double s_c = std::max(s_max, bound_sum / std::max(1, bound_count)) / s_max;
+    auto barrierError = [&](double barrier) {
+      double comp = 0.0;
+      for (int j = 0; j < n; ++j) {
+        if (w.wl[j] > 0.0) comp = std::max(comp, std::abs(w.wl[j] * w.zl[j] - barrier));
+        if (w.wu[j] > 0.0) comp = std::max(comp, std::abs(w.wu[j] * w.zu[j] - barrier));
+      }
+      for (int i = 0; i < m; ++i) {
+        if (w.vl[i] > 0.0) comp = std::max(comp, std::abs(w.vl[i] * (w.s[i] - bounds.lower[i]) - barrier));
+        if (w.vu[i] > 0.0) comp = std::max(comp, std::abs(w.vu[i] * (bounds.upper[i] - w.s[i]) - barrier));
+      }
+      return std::max({dual_err / s_d, primal_err, comp / s_c});
+    };
+    result.stationarity = dual_err;
+    result.barrier = mu;
+    if (!std::isfinite(dual_err) || !std::isfinite(primal_err)) {
+      failure = "non-finite KKT residual";
+      break;
+    }
+    const double primal_target = 1e-3 * st.constraint_tolerance;
+    if (dual_err / s_d <= st.optimality_tolerance && comp0 / s_c <= st.optimality_tolerance && primal_err <= primal_target) {
+      converged = true;
+      break;
+    }
+    // μ falls once the barrier problem is solved to 10 μ (several times in one iteration if need be).
+    while (mu > mu_min && barrierError(mu) <= 10.0 * mu) mu = std::max(mu_min, std::min(0.2 * mu, std::pow(mu, 1.5)));
+    const double error = barrierError(0.0);
+    if (st.log)
+      *st.log << "  [interior point] step " << it << ": dual " << sci(dual_err) << " (scaled " << sci(dual_err / s_d)
+              << "), primal " << sci(primal_err) << (worst_row >= 0 ? " in " + constraintRowName(nlp, worst_row) : "")
+              << ", complementarity " << sci(comp0) << ", mu " << sci(mu) << ", last shift " << sci(last_shift) << "\n";
+    if (first_error < 0.0) first_error = error;
+    if (error > 1e3 * first_error) {
+      failure = "diverged (KKT error " + sci(error) + " from " + sci(first_error) + ")";
+      break;
+    }
+    if (it >= st.progress_window && error > 0.5 * first_error) {
+      failure = "no progress (KKT error " + sci(error) + " after " + std::to_string(it) + " steps, from " + sci(first_error) + ")";
+      break;
+    }
+    if (it >= st.max_iterations) {
+      failure = "not converged in " + std::to_string(st.max_iterations) + " steps (dual " + sci(dual_err) + ", primal " +
+                sci(primal_err) + ", complementarity " + sci(comp0) + ", mu " + sci(mu) + ")";
+      break;
+    }
+    if (st.time_left && st.time_left() <= 0.0) {
+      failure = "out of time";
+      break;
+    }
+
+    VecX<double> hess(flat.numHessianEntries());
+    try {
+      flat.hessianValues(zero.data(), 1.0, w.y.data(), hess.data());
+    } catch (const std::exception& err) {
+      failure = std::string("Hessian evaluation failed: ") + err.what();
+      break;
+    }
+    // Held coordinates go to their value (they are there already unless the start was off).
+    VecX<double> dz_fixed = VecX<double>::Zero(n);
+    for (int j = 0; j < n; ++j)
+      if (free_index[j] < 0) dz_fixed[j] = flat.variableLower()[j];
+    VecX<double> sigma_s = VecX<double>::Zero(m), b_s = VecX<double>::Zero(m);
+    for (int i = 0; i < m; ++i) {
+      if (kind[i] != RowKind::Inequality) continue;
+      const double sl = w.s[i] - bounds.lower[i], su = bounds.upper[i] - w.s[i];
+      b_s[i] = w.y[i];
+      if (w.vl[i] > 0.0) sigma_s[i] += w.vl[i] / sl, b_s[i] += mu / sl;
+      if (w.vu[i] > 0.0) sigma_s[i] += w.vu[i] / su, b_s[i] -= mu / su;
+    }
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(2 * hess.size() + 2 * jac.size() + nf + ma);
+    VecX<double> rhs = VecX<double>::Zero(nf + ma);
+    for (int j = 0; j < n; ++j) {
+      const int f = free_index[j];
+      if (f < 0) continue;
+      double sigma = 0.0, barrier_grad = 0.0;
+      if (w.wl[j] > 0.0) sigma += w.wl[j] / w.zl[j], barrier_grad -= mu / w.zl[j];
+      if (w.wu[j] > 0.0) sigma += w.wu[j] / w.zu[j], barrier_grad += mu / w.zu[j];
+      rhs[f] = -(dual[j] + barrier_grad);
+      triplets.emplace_back(f, f, sigma);
+    }
+    for (int i = 0; i < m; ++i) {
+      const int a = row_index[i];
+      if (a < 0) continue;
+      if (kind[i] == RowKind::Equality) {
+        rhs[nf + a] = -(c[i] - bounds.lower[i]);
+        triplets.emplace_back(nf + a, nf + a, -st.dual_regularization);
+      } else {
+        rhs[nf + a] = -(c[i] - w.s[i]) + b_s[i] / sigma_s[i];
+        triplets.emplace_back(nf + a, nf + a, -1.0 / sigma_s[i] - st.dual_regularization);
+      }
+    }
+    scatterKkt(hr, hc, hess, jr, jc, jac, free_index, row_index, nf, dz_fixed, triplets, rhs);
+    Eigen::SparseMatrix<double> kkt(nf + ma, nf + ma);
+    kkt.setFromTriplets(triplets.begin(), triplets.end());
+    InertiaCorrectedLdlt factor;
+    if (!factorWithInertia(kkt, nf, ma, last_shift, factor)) {
+      failure = "no Hessian shift up to 1e10 gives the KKT matrix a minimiser's inertia";
+      break;
+    }
+    last_shift = factor.shift;
+    const VecX<double> sol = factor.ldlt.solve(rhs);
+    if (!sol.allFinite()) {
+      failure = "non-finite step";
+      break;
+    }
+
+    // The eliminated parts of the step.
+    IterateState d;
+    VecX<double> dz = dz_fixed;
+    d.y = VecX<double>::Zero(m);
+    d.s = VecX<double>::Zero(m);
+    d.vl = VecX<double>::Zero(m);
+    d.vu = VecX<double>::Zero(m);
+    for (int j = 0; j < n; ++j)
+      if (free_index[j] >= 0) dz[j] = sol[free_index[j]];
+    for (int i = 0; i < m; ++i) {
+      if (row_index[i] < 0) continue;
+      d.y[i] = sol[nf + row_index[i]];
+      if (kind[i] != RowKind::Inequality) continue;
+      d.s[i] = (d.y[i] + b_s[i]) / sigma_s[i];
+      const double sl = w.s[i] - bounds.lower[i], su = bounds.upper[i] - w.s[i];
+      if (w.vl[i] > 0.0) d.vl[i] = mu / sl - w.vl[i] - w.vl[i] / sl * d.s[i];
+      if (w.vu[i] > 0.0) d.vu[i] = mu / su - w.vu[i] + w.vu[i] / su * d.s[i];
+    }
+    d.zl = VecX<double>::Zero(n);
+    d.zu = VecX<double>::Zero(n);
+    d.wl = VecX<double>::Zero(n);
+    d.wu = VecX<double>::Zero(n);
+    for (int j = 0; j < n; ++j) {
+      if (free_index[j] < 0) continue;
+      if (w.wl[j] > 0.0) d.zl[j] = dz[j], d.wl[j] = mu / w.zl[j] - w.wl[j] - w.wl[j] / w.zl[j] * dz[j];
+      if (w.wu[j] > 0.0) d.zu[j] = -dz[j], d.wu[j] = mu / w.zu[j] - w.wu[j] + w.wu[j] / w.zu[j] * dz[j];
+    }
+    // Fraction to the boundary, primal (slacks of rows and coordinates) and dual (bound multipliers).
+    const double tau = std::max(0.99, 1.0 - mu);
+    VecX<double> sl(m), su(m);
+    for (int i = 0; i < m; ++i) {
+      sl[i] = w.vl[i] > 0.0 ? w.s[i] - bounds.lower[i] : kInf;
+      su[i] = w.vu[i] > 0.0 ? bounds.upper[i] - w.s[i] : kInf;
+    }
+    double ap = fractionToBoundary(sl, d.s, tau, 1.0);
+    ap = fractionToBoundary(su, -d.s, tau, ap);
+    ap = fractionToBoundary(w.zl, d.zl, tau, ap);
+    ap = fractionToBoundary(w.zu, d.zu, tau, ap);
+    double ad = fractionToBoundary(w.vl, d.vl, tau, 1.0);
+    ad = fractionToBoundary(w.vu, d.vu, tau, ad);
+    ad = fractionToBoundary(w.wl, d.wl, tau, ad);
+    ad = fractionToBoundary(w.wu, d.wu, tau, ad);
+    if (st.log) {
+      Eigen::Index jmax = 0;
+      const double big = dz.cwiseAbs().maxCoeff(&jmax);
+      *st.log << "    step |dz|inf " << sci(big) << ", |dy|inf " << sci(m > 0 ? d.y.cwiseAbs().maxCoeff() : 0.0)
+              << ", alpha primal " << sci(ap) << " dual " << sci(ad) << ", shift " << sci(last_shift) << "\n";
+    }
+    before = w;
+    apply(before, d, ap, ad);
+    // Keep each bound multiplier within a factor 1e10 of the central path (Ipopt's κ_Σ).
+    auto clampMultiplier = [&](double& mult, double slack) {
+      if (mult > 0.0) mult = std::clamp(mult, mu / (1e10 * slack), 1e10 * mu / slack);
+    };
+    for (int i = 0; i < m; ++i) {
+      clampMultiplier(w.vl[i], w.s[i] - bounds.lower[i]);
+      clampMultiplier(w.vu[i], bounds.upper[i] - w.s[i]);
+    }
+    for (int j = 0; j < n; ++j) {
+      clampMultiplier(w.wl[j], w.zl[j]);
+      clampMultiplier(w.wu[j], w.zu[j]);
+    }
+    flat.recentre(ap * dz);
+    last_dz = dz;
+    last_step = d;
+    last_ap = ap;
+    last_ad = ad;
+    ++result.iterations;
+  }
+
+  if (!converged) {
+    result.outcome = failure;
+    result.violation = std::numeric_limits<double>::quiet_NaN();
+    return result;
+  }
+  result.x = clampToBounds(nlp, flat.reference());
+  result.violation = nlp.maxViolation(result.x);
+  const FirstOrderCheck check =
+      checkFirstOrder(nlp, result.x, bounds, st.constraint_tolerance, st.optimality_tolerance);
+  if (result.violation > st.constraint_tolerance || !check.ok()) {
+    result.outcome = "barrier problem solved after " + std::to_string(result.iterations) +
+                     " steps, but not a KKT point of the problem (violation " + sci(result.violation) + ", " +
+                     check.describe() + ")";
+    return result;
+  }
+  result.accepted = true;
+  result.lambda = w.y;
+  result.outcome = "KKT point after " + std::to_string(result.iterations) + " interior-point steps (mu " + sci(mu) +
+                   ", stationarity " + sci(result.stationarity) + ", " + check.describe() + ")";
+  if (!st.purify) return result;
+
+  // Purification. The interior point sits about μ/multiplier inside its active bounds (1e-6 in the
+  // minimum-time problem's inputs, whose bound multipliers are small). A row or coordinate whose
+  // multiplier exceeds its slack (on the central path: a multiplier above sqrt μ) is taken as
+  // active: the coordinates go onto their bounds, the other rows' multipliers to 0, and Newton on
+  // that active set lands on the bounds exactly when the identification is right. Otherwise the
+  // interior answer stands.
+  VecX<double> lambda_active = VecX<double>::Zero(m);
+  for (int i = 0; i < m; ++i) {
+    if (kind[i] == RowKind::Equality) lambda_active[i] = w.y[i];
+    if (kind[i] != RowKind::Inequality) continue;
+    if (w.y[i] > 0.0 && bounds.upper[i] - w.s[i] < w.y[i]) lambda_active[i] = w.y[i];
+    if (w.y[i] < 0.0 && w.s[i] - bounds.lower[i] < -w.y[i]) lambda_active[i] = w.y[i];
+  }
+  VecX<double> dz_snap = VecX<double>::Zero(n);
+  for (int j = 0; j < n; ++j) {
+    if (free_index[j] < 0) continue;
+    if (w.wl[j] > w.zl[j]) dz_snap[j] = flat.variableLower()[j];
+    else if (w.wu[j] > w.zu[j]) dz_snap[j] = flat.variableUpper()[j];
+  }
+  flat.recentre(dz_snap);
+  KktNewtonSettings ks;
+  ks.constraint_tolerance = st.constraint_tolerance;
+  ks.optimality_tolerance = st.optimality_tolerance;
+  ks.max_active_set_changes = 0;  // the identification is the guess; no corrections
+  ks.threads = st.threads;
+  ks.time_left = st.time_left;
+  ks.log = st.log;
+  const KktNewtonResult newton =
+      kktNewton(nlp, clampToBounds(nlp, flat.reference()), lambda_active, bounds, ks);
+  result.purification_steps = newton.iterations;
+  if (!newton.accepted) {
+    result.outcome += "; left interior (Newton on its active set: " + newton.outcome + ")";
+    return result;
+  }
+  result.x = newton.x;
+  result.lambda = newton.lambda;
+  result.violation = newton.violation;
+  result.stationarity = newton.stationarity;
+  result.outcome += "; then on its active set: " + newton.outcome;
+  return result;
+}
+
+}  // namespace marmot::solvers::detail

@@ -1,0 +1,77 @@
+#pragma once
+// A primal-dual interior-point phase from a nearly optimal point: the Ceres backend's final phase
+// when the active set is not clear-cut (weakly active rows: on their bound with multipliers near
+// zero, which an active-set Newton has to guess exactly, docs/benchmarks.md, session 16). Private
+// to the solvers library.
+//
+// The problem of FlatNlp, every inequality row with a slack s (row_lower <= s <= row_upper,
+// c(z) - s = 0), the bounds of rows and coordinates relaxed by bound_relaxation max(1, |bound|) as
+// Ipopt relaxes them, and a barrier μ on every finite bound (Wächter & Biegler, "On the
+// implementation of an interior-point filter line-search algorithm", Math. Prog. 106, 2006):
+//
+//   ∇f + Jᵀy − w_l + w_u = 0,   −y_I − v_l + v_u = 0,   c_E = t_E,   c_I = s,
+//   w_l (z − z_l) = μ,  w_u (z_u − z) = μ,  v_l (s − l) = μ,  v_u (u − s) = μ.
+//
+// y is the row multiplier in the PHR convention (positive when a row presses on its upper bound).
+// Each Newton step eliminates the slacks and bound multipliers and solves
+//
+//   [ H + Σ_z + δI   Jᵀ ] [ Δz ]     [ ∇f + Jᵀy − μ/(z − z_l) + μ/(z_u − z)   ]
+//   [ J             −D  ] [ Δy ] = − [ c − s − Σ_s⁻¹ (y + μ/(s − l) − μ/(u − s)) ]
+//
+// (Σ_z = w_l/(z − z_l) + w_u/(z_u − z), Σ_s likewise, D = Σ_s⁻¹ on inequality rows and a tiny ε on
+// equalities) with the exact Hessian of the Lagrangian and the inertia correction of
+// flat_kkt_factor.hpp. Steps keep τ = max(0.99, 1 − μ) of every slack and bound multiplier
+// (fraction to the boundary); μ starts at a tenth of the constraint tolerance and falls superlinearly (μ ← max(μ_min, min(μ/5, μ^1.5))) once the
+// barrier problem's error is below 10 μ. No line search: it is a local phase, started where the
+// augmented Lagrangian has found the region of the solution, and its answer is taken only if it is a
+// KKT point of the whole problem (every row and bound within the tolerance, the first-order check
+// of kkt_multipliers.hpp passed). Otherwise the caller keeps its own iterate. An accepted answer is
+// then purified: Newton on the active set it identifies puts the active rows and coordinates on
+// their bounds (InteriorPointSettings::purify).
+
+#include <functional>
+#include <ostream>
+#include <string>
+
+#include "kkt_multipliers.hpp"
+#include "marmot/ocp/transcription.hpp"
+
+namespace marmot::solvers::detail {
+
+struct InteriorPointSettings {
+  double constraint_tolerance = 1e-6;
+  double optimality_tolerance = 1e-8;  ///< on the scaled dual and complementarity errors (Ipopt's tol)
+  int max_iterations = 40;
+  /// An attempt that has not halved its KKT error in this many steps ends (a failed attempt costs
+  /// a Hessian per step: 0.4 s on MARM at N = 30).
+  int progress_window = 10;
+  /// μ at the start; 0: a tenth of constraint_tolerance.
+  double initial_barrier = 0.0;
+  double bound_relaxation = 1e-8;      ///< Ipopt's bound_relax_factor
+  double dual_regularization = 1e-10;  ///< ε of the equality rows
+  int max_halvings = 8;                ///< of a step whose point the terms cannot evaluate
+  /// Finish with Newton on the active set the answer identifies (multiplier above slack), which
+  /// puts its active rows and coordinates on their bounds; the interior answer stands if that fails.
+  bool purify = true;
+  int threads = 1;
+  std::function<double()> time_left;  ///< seconds left, checked before every step; null: no limit
+  std::ostream* log = nullptr;        ///< one line per step when set
+};
+
+struct InteriorPointResult {
+  bool accepted = false;
+  int iterations = 0;          ///< interior-point steps
+  int purification_steps = 0;  ///< Newton steps on the identified active set
+  double violation = 0.0, stationarity = 0.0, barrier = 0.0;  ///< at the end
+  std::string outcome;
+  ocp::Transcription::Point x;  ///< accepted: the KKT point
+  VecX<double> lambda;          ///< accepted: its row multipliers (PHR sign convention)
+};
+
+/// The interior-point phase from x with row multipliers lambda (PHR convention; they seed y and the
+/// side each row's slack starts on).
+InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp::Transcription::Point& x,
+                                       const VecX<double>& lambda, const ConstraintBounds& bounds,
+                                       const InteriorPointSettings& settings);
+
+}  // namespace marmot::solvers::detail

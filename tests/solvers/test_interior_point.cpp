@@ -1,0 +1,151 @@
+// The interior-point final phase of the Ceres backend (solvers/src/flat_interior_point): it needs no
+// active-set guess (a wrong one, a crossed bound, a weakly active row all end at the hand-derived
+// optimum and multipliers), follows the constraint curvature, backs off a step the terms cannot
+// evaluate, and refuses inconsistent rows.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "flat_interior_point.hpp"
+#include "marmot/ocp/problem.hpp"
+#include "marmot/ocp/transcription.hpp"
+#include "two_row_quadratic.hpp"
+
+namespace marmot::solvers::detail {
+namespace {
+
+using ocp::makeTerm;
+using ocp::NodeSet;
+using ocp::Problem;
+
+using test::pointAt;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+InteriorPointSettings tight() {
+  InteriorPointSettings s;
+  s.constraint_tolerance = 1e-9;
+  s.optimality_tolerance = 1e-10;
+  return s;
+}
+
+TEST(InteriorPoint, NeedsNoActiveSetGuess) {
+  // The multipliers say "sum" is active and "x_limit" is not: the wrong way round (the active-set
+  // Newton needs a second attempt for it). The answer is (0.5, 1) with λ = (0, 1).
+  const Problem p = test::quadraticWithTwoRows(kInf);
+  const ocp::Transcription nlp(p);
+  const InteriorPointResult r =
+      interiorPointPhase(nlp, pointAt(nlp, 1.2, 1.4), Eigen::Vector2d(1.0, 0.0), constraintBounds(nlp), tight());
+  ASSERT_TRUE(r.accepted) << r.outcome;
+  EXPECT_LE(r.iterations, 25) << r.outcome;
+  // Interior: the active row sits within about μ/λ of its bound (μ ends near tol / 11).
+  EXPECT_NEAR(r.x[0][0], 0.5, 1e-9);
+  EXPECT_NEAR(r.x[0][1], 1.0, 1e-9);
+  EXPECT_NEAR(r.lambda[0], 0.0, 1e-9);
+  EXPECT_NEAR(r.lambda[1], 1.0, 1e-8);  // 2 (x - 1) + λ = 0 at x = 0.5
+  EXPECT_LE(r.violation, 1e-9);
+}
+
+TEST(InteriorPoint, StopsAtAVariableBound) {
+  // y <= 0.7 binds: (0.5, 0.7), the bound taking -∂f/∂y = 0.6. The start sits on it (as Ceres leaves
+  // a coordinate it projected), which the relaxed bound keeps interior.
+  const Problem p = test::quadraticWithTwoRows(0.7);
+  const ocp::Transcription nlp(p);
+  const InteriorPointResult r =
+      interiorPointPhase(nlp, pointAt(nlp, 0.6, 0.7), Eigen::Vector2d(0.0, 1.0), constraintBounds(nlp), tight());
+  ASSERT_TRUE(r.accepted) << r.outcome;
+  EXPECT_NEAR(r.x[0][0], 0.5, 1e-9);
+  EXPECT_NEAR(r.x[0][1], 0.7, 1e-9);
+  EXPECT_LE(r.x[0][1], 0.7);  // clamped into the original bound
+  EXPECT_NEAR(r.lambda[1], 1.0, 1e-8);
+}
+
+TEST(InteriorPoint, ConvergesWhereARowIsWeaklyActive) {
+  // min (x - 1)² + (y - 2)²  s.t.  x <= 1 (active with multiplier 0: the unconstrained optimum is on
+  // it), x + y <= 3 (the same, both weakly active). The central path approaches x = 1 as sqrt(μ/2):
+  // the point is within 1e-4, the cost within 1e-8 of the optimum's 0.
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 2);
+  p.addResidual("distance", NodeSet::initial(), {x}, makeTerm(2, [](const auto& in, auto r) {
+                  r[0] = in[0][0] - 1.0;
+                  r[1] = in[0][1] - 2.0;
+                }));
+  p.addConstraint("x_limit", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0]; }),
+                  Eigen::Matrix<double, 1, 1>(-kInf), Eigen::Matrix<double, 1, 1>(1.0));
+  p.addConstraint("sum", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0] + in[0][1]; }),
+                  Eigen::Matrix<double, 1, 1>(-kInf), Eigen::Matrix<double, 1, 1>(3.0));
+  const ocp::Transcription nlp(p);
+  InteriorPointSettings s = tight();
+  s.optimality_tolerance = 1e-9;
+  const InteriorPointResult r = interiorPointPhase(nlp, pointAt(nlp, 1.0, 2.0), Eigen::Vector2d(1e-3, 0.0),
+                                                   constraintBounds(nlp), s);
+  ASSERT_TRUE(r.accepted) << r.outcome;
+  EXPECT_NEAR(r.x[0][0], 1.0, 1e-4);
+  EXPECT_NEAR(r.x[0][1], 2.0, 1e-4);
+  EXPECT_LE(r.x[0][0], 1.0);
+  EXPECT_LE(nlp.cost(r.x), 1e-8);
+  EXPECT_NEAR(r.lambda[0], 0.0, 1e-4);
+}
+
+TEST(InteriorPoint, FollowsTheConstraintCurvature) {
+  // min x + y on the circle x² + y² = 2 with x <= -0.5 (inactive): optimum (-1, -1), λ = 1/2.
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 2);
+  p.addCost("linear", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto c) { c[0] = in[0][0] + in[0][1] + 10.0; }));
+  p.addEquality("circle", NodeSet::initial(), {x},
+                makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0] * in[0][0] + in[0][1] * in[0][1] - 2.0; }));
+  p.addConstraint("left", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0]; }),
+                  Eigen::Matrix<double, 1, 1>(-kInf), Eigen::Matrix<double, 1, 1>(-0.5));
+  const ocp::Transcription nlp(p);
+  const InteriorPointResult r = interiorPointPhase(nlp, pointAt(nlp, -1.05, -0.97), Eigen::Vector2d(0.45, 0.0),
+                                                   constraintBounds(nlp), tight());
+  ASSERT_TRUE(r.accepted) << r.outcome;
+  EXPECT_LE(r.iterations, 15) << r.outcome;
+  EXPECT_NEAR(r.x[0][0], -1.0, 1e-9);
+  EXPECT_NEAR(r.x[0][1], -1.0, 1e-9);
+  EXPECT_NEAR(r.lambda[0], 0.5, 1e-8);
+  EXPECT_NEAR(r.lambda[1], 0.0, 1e-8);
+}
+
+TEST(InteriorPoint, HalvesAStepTheTermsCannotEvaluate) {
+  // min x - log x + y  s.t.  y = 1: x* = 1. Newton's step from 3.5 lands on -5.25, where the cost
+  // throws; halved it evaluates, and the phase goes on from there.
+  const Problem p = test::logBarrierWithEquality();
+  const ocp::Transcription nlp(p);
+  InteriorPointSettings s = tight();
+  const InteriorPointResult r =
+      interiorPointPhase(nlp, pointAt(nlp, 3.5, 1.0), VecX<double>::Constant(1, -1.0), constraintBounds(nlp), s);
+  ASSERT_TRUE(r.accepted) << r.outcome;
+  EXPECT_NEAR(r.x[0][0], 1.0, 1e-9);
+  EXPECT_NEAR(r.lambda[0], -1.0, 1e-9);
+
+  s.max_halvings = 0;
+  const InteriorPointResult full =
+      interiorPointPhase(nlp, pointAt(nlp, 3.5, 1.0), VecX<double>::Constant(1, -1.0), constraintBounds(nlp), s);
+  EXPECT_FALSE(full.accepted);
+  EXPECT_NE(full.outcome.find("log of a non-positive x"), std::string::npos) << full.outcome;
+}
+
+TEST(InteriorPoint, InconsistentRowsAreNotAccepted) {
+  // 0 <= x <= 0.2 and x >= 1: no feasible point; the phase ends without an answer and says why.
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 1);
+  p.addResidual("small", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto r) { r[0] = in[0][0]; }));
+  p.addConstraint("low", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0]; }),
+                  Eigen::Matrix<double, 1, 1>(0.0), Eigen::Matrix<double, 1, 1>(0.2));
+  p.addConstraint("high", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0]; }),
+                  Eigen::Matrix<double, 1, 1>(1.0), Eigen::Matrix<double, 1, 1>(kInf));
+  const ocp::Transcription nlp(p);
+  ocp::Transcription::Point pt = nlp.initialPoint();
+  pt[0][0] = 0.6;
+  const InteriorPointResult r = interiorPointPhase(nlp, pt, Eigen::Vector2d(1.0, -1.0), constraintBounds(nlp), tight());
+  EXPECT_FALSE(r.accepted);
+  EXPECT_FALSE(r.outcome.empty());
+}
+
+}  // namespace
+}  // namespace marmot::solvers::detail
