@@ -70,7 +70,7 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     if (flat.variableLower()[j] != flat.variableUpper()[j]) free_index[j] = nf++;
 
   // Initial barrier and push: rows and coordinates start μ0/|multiplier| inside their bounds (on the
-  // central path for the active ones), at most 1e-3 max(1, |bound|).
+  // central path for the active ones).
   const VecX<double> zero = VecX<double>::Zero(n);
   VecX<double> c0(m), grad0(n);
   flat.objective(zero.data(), grad0.data());
@@ -84,11 +84,17 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
   // central path of a distant μ (MARM 1 g: dual 1e3, primal 80 after 40 steps, from 6.6 and 0.19).
   double mu = st.initial_barrier > 0.0 ? st.initial_barrier : 0.1 * st.constraint_tolerance;
   const double mu_min = st.optimality_tolerance / 11.0;  // Ipopt: tol / (barrier_tol_factor + 1)
+  // At most sqrt(μ0) (where slack and multiplier balance): a weakly active row (on its bound, λ near
+  // 0: MARM's torque rows at -194 Nm with λ = 3e-7) pushed further starts with a gap the fraction
+  // to the boundary lets Newton close only in short steps (0.19 Nm: α ≈ 0.1 for 12 steps).
   auto push = [&](double multiplier, double bound) {
     const double scale = std::max(1.0, std::abs(bound));
-    return std::clamp(mu / std::max(multiplier, 1e-12), 1e-10 * scale, 1e-3 * scale);
+    return std::clamp(mu / std::max(multiplier, 1e-12), 1e-10 * scale, std::sqrt(mu));
   };
 
+  // A multiplier g pressing on a bound counts as that bound's multiplier only where the slack is
+  // at most 100 μ / g.
+  auto pressure = [&](double g, double slack) { return g > 0.0 && g * slack <= 100.0 * mu ? g : 0.0; };
   IterateState w;
   w.s = VecX<double>::Zero(m);
   w.y = VecX<double>::Zero(m);
@@ -103,10 +109,14 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     double hi = std::isfinite(u) ? u - push(lambda0[i], u) : kInf;
     if (lo > hi) lo = hi = 0.5 * (l + u);
     w.s[i] = std::clamp(c0[i], lo, hi);
-    // The bound multipliers take the row's multiplier (so that −y − v_l + v_u starts near 0) plus
-    // their share of the barrier.
-    if (std::isfinite(l)) w.vl[i] = std::max(-lambda0[i], 0.0) + mu / (w.s[i] - l);
-    if (std::isfinite(u)) w.vu[i] = std::max(lambda0[i], 0.0) + mu / (u - w.s[i]);
+    // A bound multiplier takes the row's multiplier (so that −y − v_l + v_u starts near 0) when the
+    // slack is at the bound (multiplier times slack within 100 μ), and its share of the barrier.
+    // Away from it, the multiplier would put the point a complementarity λ·slack off the central
+    // path (1.9 on MARM at the first outer iteration, where an active row sits up to λ/μ_AL inside:
+    // the fraction to the boundary then allows only short steps); there it stays a residual of the
+    // slack's stationarity, which a Newton step removes at full length.
+    if (std::isfinite(l)) w.vl[i] = pressure(-lambda0[i], w.s[i] - l) + mu / (w.s[i] - l);
+    if (std::isfinite(u)) w.vu[i] = pressure(lambda0[i], u - w.s[i]) + mu / (u - w.s[i]);
   }
   // Coordinates on (or nearly on) a bound move inward by their push before the first step.
   VecX<double> dz0 = VecX<double>::Zero(n);
@@ -127,8 +137,9 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
   for (int j = 0; j < n; ++j) {
     if (free_index[j] < 0) continue;
     const double lo = flat.variableLower()[j], hi = flat.variableUpper()[j];
-    if (std::isfinite(lo)) w.zl[j] = st.bound_relaxation - lo, w.wl[j] = std::max(dual0[j], 0.0) + mu / w.zl[j];
-    if (std::isfinite(hi)) w.zu[j] = hi + st.bound_relaxation, w.wu[j] = std::max(-dual0[j], 0.0) + mu / w.zu[j];
+    // The same for a coordinate the Lagrangian gradient presses against a bound.
+    if (std::isfinite(lo)) w.zl[j] = st.bound_relaxation - lo, w.wl[j] = pressure(dual0[j], w.zl[j]) + mu / w.zl[j];
+    if (std::isfinite(hi)) w.zu[j] = hi + st.bound_relaxation, w.wu[j] = pressure(-dual0[j], w.zu[j]) + mu / w.zu[j];
   }
 
   VecX<double> grad(n), c(m), dual(n);

@@ -43,8 +43,10 @@ struct InteriorPointSettings {
   double optimality_tolerance = 1e-8;  ///< on the scaled dual and complementarity errors (Ipopt's tol)
   int max_iterations = 40;
   /// An attempt that has not halved its KKT error in this many steps ends (a failed attempt costs
-  /// a Hessian per step: 0.4 s on MARM at N = 30).
-  int progress_window = 10;
+  /// a Hessian per step: 0.3 s on MARM at N = 30). The error is not monotone on the way: MARM 1 g's
+  /// attempt from the first outer iteration converged after 25 steps with 20 (14.2 s) and was cut
+  /// off with 10 (35.2 s, two more outer iterations).
+  int progress_window = 20;
   /// μ at the start; 0: a tenth of constraint_tolerance.
   double initial_barrier = 0.0;
   double bound_relaxation = 1e-8;      ///< Ipopt's bound_relax_factor
