@@ -36,18 +36,12 @@ bool knownFailure(const SolveCase& c) {
       // (Result::first_order: 1.2e-13 for Ceres' answer, 2.3e-11 for Ipopt's). Kelly's figure is a
       // local optimum.
       {"cart-pole", "ceres", "rk4"},
-      // Converges (12 outer iterations, 81 s, violation 3.3e-7; 25 / 178 s before the CVODES defects
-      // gave the Newton phase their curvature) to the same cheaper local optimum as rk4: 58.22496,
-      // error 1.04e-2 (was: time limit after 7 outer iterations, cost 49.59).
+      // Converges (12 outer iterations, 59 s with the interior-point final phase; 81 s before, 25 /
+      // 178 s before the CVODES defects gave the final phase their curvature) to the same cheaper
+      // local optimum as rk4: 58.22496, error 1.04e-2 (was: time limit after 7 outer iterations,
+      // cost 49.59). Goddard / Ceres / CVODES at N = 100 was a known failure here until the
+      // interior-point final phase: it converges in 150 s (26 outer, h(T) = 1.0128367).
       {"cart-pole", "ceres", "cvodes"},
-      // Infeasible (false) after 35 outer iterations, 181 s: the penalties at their cap with the
-      // CVODES defects 1e-5 off (measured 2026-12-22 with bench_ocp --problem goddard --integrator
-      // cvodes --sizes 100 --solvers ceres, the default without Ceres' projected line search).
-      // With the line search (line_search_iterations = 20) it converged, too slowly for this
-      // suite's 300 s limit on a CI machine: 254 s, 65 outer / 13175 Ceres iterations, h(T) =
-      // 1.0128369. With rk4 the same backend converges in 3.8 s (46 outer iterations). At N = 50
-      // (below) it converges in 62 s.
-      {"goddard", "ceres", "cvodes", 100},
   };
   for (const Known& k : known)
     if (k.problem == c.problem && k.solver == c.solver && k.integrator == c.integrator &&
@@ -72,9 +66,6 @@ std::vector<SolveCase> allSolveCases() {
       cases.push_back({"goddard", solver, integrator, 100});
       cases.push_back({"min-time-infeasible", solver, integrator, 50});
     }
-    // Ceres with CVODES on Goddard at N = 100 is a known failure (above): the same solve on half
-    // the grid, 62 s (measured: 22 outer iterations, h(T) = 1.0128366).
-    if (integrator == "cvodes" && has("ceres")) cases.push_back({"goddard", "ceres", integrator, 50});
     if (has("nlopt")) {  // SLSQP: dense quasi-Newton, kept to a few hundred variables
       cases.push_back({"double-integrator", "nlopt", integrator, 20});
       cases.push_back({"min-time-double-integrator", "nlopt", integrator, 20});
