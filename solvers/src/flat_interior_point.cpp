@@ -163,6 +163,7 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     w.wu = from.wu + ad * d.wu;
   };
 
+  InertiaCorrectedLdlt factor;  // the KKT pattern is the same at every step
   for (int it = 0;; ++it) {
     try {
       flat.objective(zero.data(), grad.data());
@@ -307,7 +308,6 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     scatterKkt(hr, hc, hess, jr, jc, jac, free_index, row_index, nf, dz_fixed, triplets, rhs);
     Eigen::SparseMatrix<double> kkt(nf + ma, nf + ma);
     kkt.setFromTriplets(triplets.begin(), triplets.end());
-    InertiaCorrectedLdlt factor;
     if (!factorWithInertia(kkt, nf, ma, last_shift, factor)) {
       failure = "no Hessian shift up to 1e10 gives the KKT matrix a minimiser's inertia";
       break;

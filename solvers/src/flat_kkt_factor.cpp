@@ -45,7 +45,12 @@ bool factorWithInertia(const Eigen::SparseMatrix<double>& kkt, int nf, int ma, d
   }
   double delta = 0.0;
   for (int trial = 0; trial < 60; ++trial) {
-    out.ldlt.compute(delta > 0.0 ? Eigen::SparseMatrix<double>(kkt + delta * shift) : kkt);
+    const Eigen::SparseMatrix<double> shifted = delta > 0.0 ? Eigen::SparseMatrix<double>(kkt + delta * shift) : kkt;
+    if (!out.analysed) {
+      out.ldlt.analyzePattern(shifted);
+      out.analysed = true;
+    }
+    out.ldlt.factorize(shifted);
     if (out.ldlt.info() == Eigen::Success) {
       const auto& d = out.ldlt.vectorD();
       if ((d.array() > 0.0).count() == nf && (d.array() < 0.0).count() == ma) {

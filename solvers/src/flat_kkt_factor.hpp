@@ -17,13 +17,17 @@
 
 namespace marmot::solvers::detail {
 
+/// Keep one per sparsity pattern: the ordering and symbolic analysis are done on the first
+/// factorisation and reused by the next ones (every shift, every step of a phase whose matrices
+/// share the pattern).
 struct InertiaCorrectedLdlt {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   double shift = 0.0;  ///< δ of the accepted factorisation
+  bool analysed = false;
 };
 
 /// Factors `kkt` (which holds an explicit, possibly zero, diagonal entry on each of its first nf
-/// columns) into `out` with the smallest shift of the sequence above that gives the inertia
+/// columns, and the pattern of the matrices `out` factored before, if any) into `out` with the smallest shift of the sequence above that gives the inertia
 /// (nf, ma). `last_shift`: the shift of the previous step (0: none). False if no shift up to 1e10
 /// does.
 /// Scatters the Hessian of the Lagrangian (lower-triangle triplets hess_rows/hess_cols/hess,

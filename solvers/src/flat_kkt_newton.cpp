@@ -122,6 +122,7 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
     VecX<double> last_dz, last_dlambda;
     double last_fraction = 0.0;  // of the last Newton step still applied (0: none taken yet)
     int halvings = 0;
+    InertiaCorrectedLdlt factor;  // one active set: one KKT pattern for the attempt
     for (int it = 0;; ++it) {
       // A full Newton step may leave the region where the terms are defined (an integrator that
       // fails, a negative mass): halve it back towards the point that evaluated, up to
@@ -225,7 +226,6 @@ KktNewtonResult kktNewton(const ocp::Transcription& nlp, const ocp::Transcriptio
       // positive and ma negative eigenvalues (the Hessian positive definite on the active rows'
       // null space); otherwise shift the Hessian by δ I. Flat directions of the cost (a wrench the
       // contacts do not see, a yaw nothing fixes) would otherwise send the step to infinity.
-      InertiaCorrectedLdlt factor;
       if (!factorWithInertia(kkt, nf, ma, last_shift, factor)) {
         failure = "no Hessian shift up to 1e10 gives the KKT matrix a minimiser's inertia";
         break;

@@ -131,12 +131,13 @@ TEST(CeresOcp, WarmStartFromAConvergedSolutionTakesFewerIterations) {
   }
 }
 
-// The Newton acceleration (CeresSettings::newton_acceleration, solvers/src/flat_kkt_newton): once
-// the augmented Lagrangian has named the active set, Newton on its KKT system lands on the discrete
-// optimum itself, in fewer outer iterations than the multiplier updates alone. Minimum effort:
+// The final phases (CeresSettings::newton_acceleration, final_phase): the interior point
+// (solvers/src/flat_interior_point, then purified onto its active set) and the active-set Newton
+// (solvers/src/flat_kkt_newton) land on the discrete optimum itself, in fewer outer iterations than
+// the multiplier updates alone. Minimum effort:
 // 12 N² / (N² - 1) (RK4 is exact here; piecewise-constant inputs); minimum time: T = 2 with the
 // inputs on their bounds at every node (a bang-bang switch at node N / 2).
-TEST(CeresOcp, NewtonAccelerationLandsOnTheDiscreteOptimum) {
+TEST(CeresOcp, FinalPhasesLandOnTheDiscreteOptimum) {
   constexpr int N = 50;
   for (const bool min_time : {false, true}) {
     const Problem p = min_time ? minimumTime(N, 3.0, 0.5, 10.0) : minimumEffort(N);
@@ -144,23 +145,28 @@ TEST(CeresOcp, NewtonAccelerationLandsOnTheDiscreteOptimum) {
     CeresSettings without;
     without.newton_acceleration = false;
     const Result plain = makeCeresSolver(without)->solve(p, Options{});
-    const Result newton = makeCeresSolver()->solve(p, Options{});
-    const char* which = min_time ? "minimum time" : "minimum effort";
-    ASSERT_EQ(plain.status, Status::Converged) << which << ": " << plain.message;
-    ASSERT_EQ(newton.status, Status::Converged) << which << ": " << newton.message;
-    EXPECT_NE(newton.message.find("converged (final phase"), std::string::npos) << newton.message;
-    // Minimum effort is strictly convex: Newton lands on the optimum (2e-13 measured; the
-    // multiplier updates alone stop 2.3e-7 away). Minimum time is degenerate (the Hessian is zero
-    // in the inputs, which sit on their bounds): 1e-8 on T (8.6e-10 measured).
-    EXPECT_NEAR(newton.cost, optimum, min_time ? 1e-8 : 1e-10) << which;
-    EXPECT_LE(newton.max_violation, 1e-9) << which;
-    EXPECT_NEAR(plain.cost, optimum, 1e-5) << which;
-    EXPECT_LT(newton.iterations, plain.iterations) << which;
-    if (min_time)
-      for (const auto& u : newton.solution["u"]) EXPECT_NEAR(std::abs(u[0]), 1.0, 1e-7);
-    std::cout << which << ": without Newton " << plain.iterations << " outer iterations, cost error "
-              << plain.cost - optimum << "; with Newton " << newton.iterations << ", cost error " << newton.cost - optimum
-              << "\n";
+    // Both final phases: the interior point (the default) and the active-set Newton.
+    for (const std::string phase : {"interior_point", "newton"}) {
+      CeresSettings with;
+      with.final_phase = phase;
+      const Result newton = makeCeresSolver(with)->solve(p, Options{});
+      const std::string which = std::string(min_time ? "minimum time" : "minimum effort") + ", " + phase;
+      ASSERT_EQ(plain.status, Status::Converged) << which << ": " << plain.message;
+      ASSERT_EQ(newton.status, Status::Converged) << which << ": " << newton.message;
+      EXPECT_NE(newton.message.find("converged (final phase, " + phase), std::string::npos) << newton.message;
+      // Minimum effort is strictly convex: Newton lands on the optimum (2e-13 measured; the
+      // multiplier updates alone stop 2.3e-7 away). Minimum time is degenerate (the Hessian is zero
+      // in the inputs, which sit on their bounds): 1e-8 on T (8.6e-10 measured).
+      EXPECT_NEAR(newton.cost, optimum, min_time ? 1e-8 : 1e-10) << which;
+      EXPECT_LE(newton.max_violation, 1e-9) << which;
+      EXPECT_NEAR(plain.cost, optimum, 1e-5) << which;
+      EXPECT_LT(newton.iterations, plain.iterations) << which;
+      if (min_time)
+        for (const auto& u : newton.solution["u"]) EXPECT_NEAR(std::abs(u[0]), 1.0, 1e-7);
+      std::cout << which << ": without a final phase " << plain.iterations << " outer iterations, cost error "
+                << plain.cost - optimum << "; with it " << newton.iterations << ", cost error " << newton.cost - optimum
+                << "\n";
+    }
   }
 }
 

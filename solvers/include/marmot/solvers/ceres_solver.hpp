@@ -56,22 +56,25 @@ struct CeresSettings {
   /// μ of every row when the start's multipliers are estimated (clamped to [initial_penalty,
   /// max_penalty]).
   double warm_start_penalty = 1e4;
-  /// Newton's method on the KKT system of the active set the outer loop has found (rows whose PHR
-  /// multiplier is nonzero, coordinates held on a bound), with the exact Hessian of the Lagrangian:
-  /// tried after an outer iteration whose violation is at most newton_violation (after a failed
-  /// attempt: at most half the violation it was tried at), and at a nearly feasible start; its point replaces the iterate only if it is a KKT point of the whole problem
-  /// within the tolerances (signs of the multipliers included). The augmented Lagrangian alone
-  /// converges linearly and its Gauss-Newton inner solves drop the constraint curvature.
+  /// A second-order final phase with the exact Hessian of the Lagrangian (final_phase says which),
+  /// started from the outer loop's iterate and PHR multipliers: tried after an outer iteration
+  /// whose violation is at most newton_violation (after a failed attempt: at most half the
+  /// violation it was tried at), and at a nearly feasible start; its point replaces the iterate only
+  /// if it is a KKT point of the whole problem within the tolerances (signs of the multipliers
+  /// included). The augmented Lagrangian alone converges linearly and its Gauss-Newton inner
+  /// solves drop the constraint curvature.
   bool newton_acceleration = true;
   /// Move a converged answer onto the rows it violates (least tangent step; an augmented
   /// Lagrangian's answer sits about λ/μ outside its active rows, within constraint_tolerance but
   /// outside the limits a report holds it to), when that lowers the violation and changes the cost
   /// by at most 1e-6 max(1, |f|).
   bool project_onto_violated_rows = true;
+  /// Largest outer-loop violation at which the final phase is tried (absolute, in the rows' units).
+  /// 0.1 makes the cart-pole 7x faster and the 0 g MARM transport 1.45x slower (docs/benchmarks.md).
   double newton_violation = 1e-2;
   /// The final phase newton_acceleration runs: "interior_point" (default: a primal-dual
   /// interior-point phase over every inequality row and bound, flat_interior_point, with no active
-  /// set to guess; MARM 1 g at N = 30 converged after 4 outer iterations instead of 23) or "newton"
+  /// set to guess; MARM 1 g at N = 30 converges after 2 outer iterations instead of 23) or "newton"
   /// (Newton on the active set the multipliers name, flat_kkt_newton, newton_max_iterations steps
   /// per guess).
   std::string final_phase = "interior_point";
