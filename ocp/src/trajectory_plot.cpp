@@ -249,7 +249,8 @@ std::vector<PlotPanel> trajectoryPanels(const TrajectoryFile& file, const PlotOp
       const double x = p.values[k];
       if (!std::isfinite(x)) {
         ++p.non_finite;
-      } else if (x < p.lower || x > p.upper) {
+      } else if (x < p.lower - kLimitRoundingTolerance * std::max(1.0, std::abs(p.lower)) ||
+                 x > p.upper + kLimitRoundingTolerance * std::max(1.0, std::abs(p.upper))) {
         if (p.outside++ == 0) p.first_outside = static_cast<int>(k);
       }
     }

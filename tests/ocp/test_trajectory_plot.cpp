@@ -110,6 +110,22 @@ TEST(TrajectoryPlot, LimitsComeFromTheModelByColumnRole) {
   EXPECT_TRUE(panel(panels, "gain.k").limit.empty()) << "a parameter is no joint coordinate";
 }
 
+// A value held on its limit reads a few ulps beyond it once recomputed from a dump (MARM's smallest
+// collision distance: 0.019999999999999987 against 0.02): rounding, not a node outside, as
+// `marmot report` judges it (kLimitRoundingTolerance); 1e-9 beyond is outside.
+TEST(TrajectoryPlot, AValueOnItsLimitToRoundingIsNotOutside) {
+  const Model model = buildModelFromUrdfString(kUrdf);
+  TrajectoryFile f = sample();
+  f.solution.values[0][2][0] = std::nextafter(std::nextafter(0.5, 1.0), 1.0);  // q.hinge 2 ulps above 0.5
+  f.solution.values[0][3][0] = 0.5 + 1e-9;
+  f.solution.values[2][1][0] = -30.0 - 4e-15;  // tau.hinge a few ulps below -30
+  f.columns = trajectoryColumns(f.solution, f.metadata);
+  const auto panels = trajectoryPanels(f, {{}, &model});
+  EXPECT_EQ(panel(panels, "q.hinge").outside, 1);
+  EXPECT_EQ(panel(panels, "q.hinge").first_outside, 3);
+  EXPECT_EQ(panel(panels, "tau.hinge").outside, 0);
+}
+
 // The sidecar's bounds (a problem's own, ocp::pathBounds) fill in where the model has no limit; where
 // it has one (the hinge's position), the robot's limit is drawn. Without a model they are all drawn.
 TEST(TrajectoryPlot, TheProblemsBoundsFillInWhereTheModelHasNoLimit) {

@@ -26,6 +26,11 @@ struct ColumnBound {
   double upper = std::numeric_limits<double>::infinity();
 };
 
+/// How far (times max(1, |limit|)) a value read from a trajectory may lie beyond its limit and
+/// still count as on it: a solution held on its bound, recomputed from the dump (a collision
+/// distance, a torque), reads a few ulps outside. `marmot report` and `marmot plot` judge alike.
+inline constexpr double kLimitRoundingTolerance = 1e-12;
+
 /// What produced a trajectory; written to the sidecar and read back.
 struct TrajectoryMetadata {
   std::string problem;

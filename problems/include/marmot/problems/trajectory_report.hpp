@@ -25,7 +25,7 @@ struct ReportRow {
   /// true for Info rows and NaN limits; a value within kRoundingTolerance max(1, |limit|) of its
   /// limit counts as within (recomputed from a dump, a value held on its bound reads ulps outside).
   bool within() const;
-  static constexpr double kRoundingTolerance = 1e-12;
+  static constexpr double kRoundingTolerance = ocp::kLimitRoundingTolerance;
 };
 
 struct TrajectoryReport {
