@@ -253,51 +253,46 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     return changed;
   };
 
-  // Newton on the active set the iterate and its multipliers indicate; on success x becomes the KKT
-  // point. Counts attempts and steps for the message.
-  int newton_attempts = 0, newton_steps = 0;
+  // The final phase (interior point or active-set Newton) from the iterate and its multipliers; on
+  // success x becomes the KKT point. Counts attempts and steps for the message.
+  int final_phase_attempts = 0, final_phase_steps = 0;
   double stationarity = std::numeric_limits<double>::quiet_NaN();
-  std::string newton_outcome;
-  ocp::Transcription::Point newton_from;  // the iterate an accepted Newton phase started from
+  std::string final_phase_outcome;
+  ocp::Transcription::Point final_phase_from;  // the iterate an accepted final phase started from
   double newton_next_violation = settings_.newton_violation;
-  auto tryNewton = [&](const VecX<double>& lambda) {
-    detail::KktNewtonResult r;
+  auto tryFinalPhase = [&](const VecX<double>& lambda) {
+    detail::FinalPhaseSettings common;
+    common.constraint_tolerance = tol;
+    common.optimality_tolerance = options.optimality_tolerance;
+    common.threads = std::max(1, options.threads);
+    common.time_left = [&] { return options.max_time_s - elapsed(); };
+    if (options.verbosity >= 3) common.log = &log;
+    detail::FinalPhaseResult r;
     if (settings_.final_phase == "interior_point") {
       detail::InteriorPointSettings is;
-      is.constraint_tolerance = tol;
-      is.optimality_tolerance = options.optimality_tolerance;
-      is.threads = std::max(1, options.threads);
-      is.time_left = [&] { return options.max_time_s - elapsed(); };
-      if (options.verbosity >= 3) is.log = &log;
+      static_cast<detail::FinalPhaseSettings&>(is) = common;
       detail::InteriorPointResult ip = detail::interiorPointPhase(nlp, x, lambda, bounds, is);
-      r.accepted = ip.accepted;
-      r.iterations = ip.iterations;
-      r.outcome = ip.outcome;
-      r.stationarity = ip.stationarity;
-      r.x = std::move(ip.x);
+      ip.iterations += ip.purification_steps;  // counted with the phase's steps
+      r = std::move(ip);
     } else {
       detail::KktNewtonSettings ks;
-      ks.constraint_tolerance = tol;
-      ks.optimality_tolerance = options.optimality_tolerance;
+      static_cast<detail::FinalPhaseSettings&>(ks) = common;
       ks.max_iterations = settings_.newton_max_iterations;
-      ks.threads = std::max(1, options.threads);
-      ks.time_left = [&] { return options.max_time_s - elapsed(); };
-      if (options.verbosity >= 3) ks.log = &log;
       r = detail::kktNewton(nlp, x, lambda, bounds, ks);
     }
-    ++newton_attempts;
-    newton_steps += r.iterations;
-    newton_outcome = r.outcome;
+    ++final_phase_attempts;
+    final_phase_steps += r.iterations;
+    final_phase_outcome = r.outcome;
     if (debug) log << "[ceres] " << settings_.final_phase << ": " << r.outcome << "\n";
     if (!r.accepted) return false;
-    newton_from = x;
+    final_phase_from = x;
     x = r.x;
     stationarity = r.stationarity;
     return true;
   };
 
   double violation = nlp.maxViolation(x);
-  // A start this close to feasible (a warm start) gets least-squares multipliers and a Newton try.
+  // A start this close to feasible (a warm start) gets least-squares multipliers and a final-phase try.
   const bool warm_start = settings_.estimate_initial_multipliers && m > 0 && violation <= std::max(1e-3, 100 * tol);
   if (warm_start) {
     multipliers.lambda = detail::leastSquaresMultipliers(nlp, x, bounds, std::max(tol, 1e-8));
@@ -313,16 +308,16 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   IterationRecord rec{0, nlp.cost(x), violation, 0.0, largestPenalty(), elapsed()};
   result.log.push_back(rec);
   if (options.verbosity >= 1) printIteration(log, rec);
-  // An accepted Newton phase after outer iteration k is logged as iteration k + 1.
-  auto newtonConverged = [&](int k) {
+  // An accepted final phase after outer iteration k is logged as iteration k + 1.
+  auto finalPhaseConverged = [&](int k) {
     violation = nlp.maxViolation(x);
-    rec = IterationRecord{k + 1, nlp.cost(x), violation, nlp.difference(newton_from, x).norm(),
+    rec = IterationRecord{k + 1, nlp.cost(x), violation, nlp.difference(final_phase_from, x).norm(),
                           largestPenalty(), elapsed()};
     result.log.push_back(rec);
     if (options.verbosity >= 1) printIteration(log, rec);
     result.iterations = k + 1;
     result.status = Status::Converged;
-    return "converged (final phase, " + settings_.final_phase + ": " + newton_outcome + ")";
+    return "converged (final phase, " + settings_.final_phase + ": " + final_phase_outcome + ")";
   };
 
   if (model.residual_blocks == 0) {
@@ -359,8 +354,8 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   bool done = false;
   // A warm start: its least-squares multipliers may already name the active set.
   if (settings_.newton_acceleration && warm_start) {
-    if (tryNewton(multipliers.lambda)) {
-      reason = newtonConverged(0);
+    if (tryFinalPhase(multipliers.lambda)) {
+      reason = finalPhaseConverged(0);
       done = true;
     }
   }
@@ -461,8 +456,8 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
       break;
     }
     if (settings_.newton_acceleration && m > 0 && violation <= newton_next_violation) {
-      if (tryNewton(multipliers.lambda)) {
-        reason = newtonConverged(k);
+      if (tryFinalPhase(multipliers.lambda)) {
+        reason = finalPhaseConverged(k);
         break;
       }
       // Try again once the outer loop has halved the violation: a failed attempt costs Hessians
@@ -517,7 +512,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   // The outer loop's answer violates its active rows by about λ/μ from outside (MARM at N = 30:
   // 1.2e-7 on a collision margin, 1.3e-8 on the swing clearance): within the tolerance, but a
   // report against the limits reads them as outside. Project it onto those rows, when that
-  // changes the cost by at most 1e-6 relative (first order: λᵀΔg; a Newton answer is on them).
+  // changes the cost by at most 1e-6 relative (first order: λᵀΔg; a purified final-phase answer is on them).
   std::string projection_note;
   if (settings_.project_onto_violated_rows && result.status == Status::Converged && violation > 0.0) {
     const ocp::Transcription::Point projected = detail::projectOntoViolatedRows(nlp, x, bounds);
@@ -536,14 +531,14 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
 
   std::ostringstream msg;
   msg << reason << projection_note << "; " << result.iterations << " outer / " << ceres_iterations << " Ceres iterations, max violation "
-      << format(violation) << " (tolerance " << format(tol) << "), stationarity with the backend's own multipliers (PHR or Newton; |grad L|_inf projected on the bounds) "
+      << format(violation) << " (tolerance " << format(tol) << "), stationarity with the backend's own multipliers (PHR or the final phase's; |grad L|_inf projected on the bounds) "
       << format(stationarity)
       << (first_order_note.empty() ? "" : ", " + first_order_note) << ", " << active_bounds.lockedCount()
       << " coordinates on an active bound; " << counts.values
       << " value and " << counts.jacobians << " Jacobian evaluations of the terms";
-  if (newton_attempts > 0)
-    msg << "; final phase (" << settings_.final_phase << "): " << newton_attempts << " tries, " << newton_steps
-        << " steps, last: " << newton_outcome;
+  if (final_phase_attempts > 0)
+    msg << "; final phase (" << settings_.final_phase << "): " << final_phase_attempts << " tries, " << final_phase_steps
+        << " steps, last: " << final_phase_outcome;
   msg << "; last Ceres solve: " << last_report;
   result.message = msg.str();
   return result;

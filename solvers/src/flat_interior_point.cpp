@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <vector>
 
 #include "flat_kkt_factor.hpp"
@@ -15,13 +14,6 @@ namespace marmot::solvers::detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string sci(double v) {
-  std::ostringstream s;
-  s.precision(2);
-  s << std::scientific << v;
-  return s.str();
-}
 
 enum class RowKind : signed char { Free, Equality, Inequality };
 
@@ -227,7 +219,6 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
       return std::max({dual_err / s_d, primal_err, comp / s_c});
     };
     result.stationarity = dual_err;
-    result.barrier = mu;
     if (!std::isfinite(dual_err) || !std::isfinite(primal_err)) {
       failure = "non-finite KKT residual";
       break;
@@ -431,12 +422,8 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
   }
   flat.recentre(dz_snap);
   KktNewtonSettings ks;
-  ks.constraint_tolerance = st.constraint_tolerance;
-  ks.optimality_tolerance = st.optimality_tolerance;
+  static_cast<FinalPhaseSettings&>(ks) = st;
   ks.max_active_set_changes = 0;  // the identification is the guess; no corrections
-  ks.threads = st.threads;
-  ks.time_left = st.time_left;
-  ks.log = st.log;
   const KktNewtonResult newton =
       kktNewton(nlp, clampToBounds(nlp, flat.reference()), lambda_active, bounds, ks);
   result.purification_steps = newton.iterations;

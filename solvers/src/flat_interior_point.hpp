@@ -5,8 +5,8 @@
 // to the solvers library.
 //
 // The problem of FlatNlp, every inequality row with a slack s (row_lower <= s <= row_upper,
-// c(z) - s = 0), the bounds of rows and coordinates relaxed by bound_relaxation max(1, |bound|) as
-// Ipopt relaxes them, and a barrier μ on every finite bound (Wächter & Biegler, "On the
+// c(z) - s = 0), the coordinates' bounds relaxed by bound_relaxation as Ipopt relaxes them, and a
+// barrier μ on every finite bound (Wächter & Biegler, "On the
 // implementation of an interior-point filter line-search algorithm", Math. Prog. 106, 2006):
 //
 //   ∇f + Jᵀy − w_l + w_u = 0,   −y_I − v_l + v_u = 0,   c_E = t_E,   c_I = s,
@@ -29,18 +29,15 @@
 // then purified: Newton on the active set it identifies puts the active rows and coordinates on
 // their bounds (InteriorPointSettings::purify).
 
-#include <functional>
-#include <ostream>
-#include <string>
-
+#include "flat_final_phase.hpp"
 #include "kkt_multipliers.hpp"
 #include "marmot/ocp/transcription.hpp"
 
 namespace marmot::solvers::detail {
 
-struct InteriorPointSettings {
-  double constraint_tolerance = 1e-6;
-  double optimality_tolerance = 1e-8;  ///< on the scaled dual and complementarity errors (Ipopt's tol)
+/// optimality_tolerance applies to the dual and complementarity errors scaled as Ipopt scales them
+/// (its tol).
+struct InteriorPointSettings : FinalPhaseSettings {
   int max_iterations = 40;
   /// An attempt that has not halved its KKT error in this many steps ends (a failed attempt costs
   /// a Hessian per step: 0.3 s on MARM at N = 30). The error is not monotone on the way: MARM 1 g's
@@ -49,25 +46,17 @@ struct InteriorPointSettings {
   int progress_window = 20;
   /// μ at the start; 0: a tenth of constraint_tolerance.
   double initial_barrier = 0.0;
-  double bound_relaxation = 1e-8;      ///< Ipopt's bound_relax_factor
-  double dual_regularization = 1e-10;  ///< ε of the equality rows
-  int max_halvings = 8;                ///< of a step whose point the terms cannot evaluate
+  /// How far (absolute) the coordinates' bounds are relaxed, so that a coordinate Ceres left on its
+  /// bound starts interior (Ipopt's bound_relax_factor, there relative).
+  double bound_relaxation = 1e-8;
   /// Finish with Newton on the active set the answer identifies (multiplier above slack), which
   /// puts its active rows and coordinates on their bounds; the interior answer stands if that fails.
   bool purify = true;
-  int threads = 1;
-  std::function<double()> time_left;  ///< seconds left, checked before every step; null: no limit
-  std::ostream* log = nullptr;        ///< one line per step when set
 };
 
-struct InteriorPointResult {
-  bool accepted = false;
-  int iterations = 0;          ///< interior-point steps
+/// iterations: interior-point steps.
+struct InteriorPointResult : FinalPhaseResult {
   int purification_steps = 0;  ///< Newton steps on the identified active set
-  double violation = 0.0, stationarity = 0.0, barrier = 0.0;  ///< at the end
-  std::string outcome;
-  ocp::Transcription::Point x;  ///< accepted: the KKT point
-  VecX<double> lambda;          ///< accepted: its row multipliers (PHR sign convention)
 };
 
 /// The interior-point phase from x with row multipliers lambda (PHR convention; they seed y and the

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -21,13 +20,6 @@ enum class CoordinateState : signed char { Free, Lower, Upper, Held };
 /// A coordinate counts as on its bound when within this distance (Ceres projects exactly onto the
 /// bounds, and locked coordinates sit on them).
 constexpr double kOnBound = 1e-9;
-
-std::string sci(double v) {
-  std::ostringstream s;
-  s.precision(2);
-  s << std::scientific << v;
-  return s.str();
-}
 
 struct Evaluation {
   VecX<double> grad, c, jac, dual;  ///< ∇f, g, Jacobian values, ∇f + Jᵀλ

@@ -31,40 +31,21 @@
 // levels off with its active rows met (near a KKT point of a wrong guess). Otherwise the caller
 // keeps its own iterate.
 
-#include <functional>
-#include <ostream>
-#include <string>
-
+#include "flat_final_phase.hpp"
 #include "kkt_multipliers.hpp"
 #include "marmot/ocp/transcription.hpp"
 
 namespace marmot::solvers::detail {
 
-struct KktNewtonSettings {
-  double constraint_tolerance = 1e-6;
-  double optimality_tolerance = 1e-8;
+struct KktNewtonSettings : FinalPhaseSettings {
   int max_iterations = 10;         ///< Newton steps per attempt
   int max_active_set_changes = 3;  ///< attempts after the first, each with a corrected active set
-  /// Halvings of a step whose point the terms cannot evaluate (they threw: a failed integration,
-  /// a negative mass). Steps that evaluate are always full.
-  int max_halvings = 8;
-  double dual_regularization = 1e-10;  ///< ε: keeps dependent active rows solvable
-  int threads = 1;                     ///< evaluation threads (FlatNlp::setThreads)
-  /// Time left (s), checked before every step; null: no limit.
-  std::function<double()> time_left;
-  /// One line per step (KKT residuals, the worst row, the step) when set.
-  std::ostream* log = nullptr;
 };
 
-struct KktNewtonResult {
-  bool accepted = false;
-  int iterations = 0;  ///< Newton steps over all attempts
+/// iterations: Newton steps over all attempts; violation and stationarity at the last attempt's end.
+struct KktNewtonResult : FinalPhaseResult {
   int attempts = 0;
   int active_rows = 0, fixed_coordinates = 0;  ///< of the last attempt
-  double violation = 0.0, stationarity = 0.0;  ///< at the last attempt's end
-  std::string outcome;                         ///< what happened, for logs and messages
-  ocp::Transcription::Point x;                 ///< accepted: the KKT point
-  VecX<double> lambda;                         ///< accepted: its row multipliers (PHR sign convention)
 };
 
 /// Newton on the KKT system of the active set guessed from (x, lambda): lambda_i > 0 puts row i on
