@@ -17,7 +17,8 @@
 // (at most CeresSettings::max_bound_passes times per outer iteration).
 //
 // Final phase (CeresSettings::newton_acceleration, final_phase): after an outer iteration whose
-// violation is at most CeresSettings::newton_violation, and at a nearly feasible start, a
+// violation is at most CeresSettings::newton_violation (the interior point: one short attempt
+// already up to early_final_phase_violation), and at a nearly feasible start, a
 // second-order method with the exact Hessian of the Lagrangian from the iterate and its PHR
 // multipliers: a primal-dual interior-point phase over every row and bound (flat_interior_point.hpp,
 // the default), or Newton's method on the KKT system of the active set the multipliers name
@@ -107,6 +108,8 @@ void checkSettings(const CeresSettings& s) {
   if (s.max_bound_passes < 0) fail("max_bound_passes must be >= 0");
   if (s.line_search_iterations < 0) fail("line_search_iterations must be >= 0");
   if (!(s.newton_violation >= 0.0)) fail("newton_violation must be >= 0");
+  if (!(s.early_final_phase_violation >= 0.0)) fail("early_final_phase_violation must be >= 0");
+  if (s.early_final_phase_steps < 1) fail("early_final_phase_steps must be >= 1");
   if (s.newton_max_iterations < 1) fail("newton_max_iterations must be >= 1");
   if (s.final_phase != "newton" && s.final_phase != "interior_point")
     fail("final_phase must be 'newton' or 'interior_point', not '" + s.final_phase + "'");
@@ -259,8 +262,12 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   double stationarity = std::numeric_limits<double>::quiet_NaN();
   std::string final_phase_outcome;
   ocp::Transcription::Point final_phase_from;  // the iterate an accepted final phase started from
-  double newton_next_violation = settings_.newton_violation;
-  auto tryFinalPhase = [&](const VecX<double>& lambda) {
+  const bool early_attempts =
+      settings_.final_phase == "interior_point" && settings_.early_final_phase_violation > settings_.newton_violation;
+  double newton_next_violation =
+      early_attempts ? settings_.early_final_phase_violation : settings_.newton_violation;
+  // short: an early attempt (violation above newton_violation), at most early_final_phase_steps.
+  auto tryFinalPhase = [&](const VecX<double>& lambda, bool short_attempt) {
     detail::FinalPhaseSettings common;
     common.constraint_tolerance = tol;
     common.optimality_tolerance = options.optimality_tolerance;
@@ -271,6 +278,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     if (settings_.final_phase == "interior_point") {
       detail::InteriorPointSettings is;
       static_cast<detail::FinalPhaseSettings&>(is) = common;
+      if (short_attempt) is.max_iterations = std::min(is.max_iterations, settings_.early_final_phase_steps);
       detail::InteriorPointResult ip = detail::interiorPointPhase(nlp, x, lambda, bounds, is);
       ip.iterations += ip.purification_steps;  // counted with the phase's steps
       r = std::move(ip);
@@ -354,7 +362,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   bool done = false;
   // A warm start: its least-squares multipliers may already name the active set.
   if (settings_.newton_acceleration && warm_start) {
-    if (tryFinalPhase(multipliers.lambda)) {
+    if (tryFinalPhase(multipliers.lambda, false)) {
       reason = finalPhaseConverged(0);
       done = true;
     }
@@ -456,13 +464,15 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
       break;
     }
     if (settings_.newton_acceleration && m > 0 && violation <= newton_next_violation) {
-      if (tryFinalPhase(multipliers.lambda)) {
+      const bool early = violation > settings_.newton_violation;
+      if (tryFinalPhase(multipliers.lambda, early)) {
         reason = finalPhaseConverged(k);
         break;
       }
       // Try again once the outer loop has halved the violation: a failed attempt costs Hessians
       // (with CVODES shooting, many integrations), and from about the same point it fails again.
-      newton_next_violation = 0.5 * violation;
+      // After a failed early attempt, not before newton_violation: the iterate was not yet near.
+      newton_next_violation = early ? std::min(0.5 * violation, settings_.newton_violation) : 0.5 * violation;
     }
     // Polishing: feasible, but the multipliers still move the cost; a noisy term (an adaptive
     // integrator) can keep the estimate from reaching cost_accuracy, so the polish is bounded.

@@ -236,7 +236,11 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
               << "), primal " << sci(primal_err) << (worst_row >= 0 ? " in " + constraintRowName(nlp, worst_row) : "")
               << ", complementarity " << sci(comp0) << ", mu " << sci(mu) << ", last shift " << sci(last_shift) << "\n";
     if (first_error < 0.0) first_error = error;
-    if (error > 1e3 * first_error) {
+    // Far from the solution Newton's error grows before it falls: the cart-pole at N = 800 from
+    // its first outer iteration goes from 6.2e-3 to 21 in two steps and converges in 18 (a bound
+    // of 1e3 on that growth ended it). The step cap and the progress window end the attempts
+    // that do not come back.
+    if (error > 1e6 * first_error) {
       failure = "diverged (KKT error " + sci(error) + " from " + sci(first_error) + ")";
       break;
     }

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "marmot/problems/problem_spec.hpp"
+#include "marmot/solvers/ceres_solver.hpp"
 #include "marmot/solvers/solver.hpp"
 
 namespace marmot::problems {
@@ -171,6 +172,29 @@ TEST(IpoptWithArkode, ReachesTheReferencesInNewtonsIterations) {
 // violation of 0.43. The backend then minimises the squared violations within the bounds from the
 // guess (L-BFGS, measured: 369 iterations to 9.5e-9) and runs SLSQP again from there, which reaches
 // COPS's optimum (the AllBackends cases above check the figure).
+// CeresSettings::early_final_phase_violation: the cart-pole's first outer iteration leaves a
+// violation of 0.097 (N = 50), above newton_violation (1e-2). One short interior-point attempt from
+// there converges (14 steps measured); without it the outer loop needs 10 iterations to the same
+// KKT point.
+TEST(CeresOnCartPole, AnEarlyInteriorPointAttemptConvergesFromTheFirstOuterIteration) {
+  if (!has("ceres")) GTEST_SKIP() << "this build has no Ceres backend";
+  const BuiltProblem built = findProblem("cart-pole").build({50, "rk4"});
+  solvers::CeresSettings late;
+  late.early_final_phase_violation = 0.0;
+  const solvers::Result with = solvers::makeCeresSolver(solvers::CeresSettings{})->solve(*built.problem, {});
+  const solvers::Result without = solvers::makeCeresSolver(late)->solve(*built.problem, {});
+  ASSERT_EQ(with.status, solvers::Status::Converged) << with.message;
+  ASSERT_EQ(without.status, solvers::Status::Converged) << without.message;
+  EXPECT_NE(with.message.find("converged (final phase, interior_point"), std::string::npos) << with.message;
+  EXPECT_EQ(with.iterations, 2) << with.message;  // the first outer iteration, then the final phase
+  EXPECT_GT(without.iterations, 5) << without.message;
+  EXPECT_NEAR(with.cost, without.cost, 1e-6 * without.cost);
+  EXPECT_LE(with.max_violation, 1e-6);
+  std::printf("RESULT | cart-pole N = 50 | Ceres with the early attempt: %d outer iterations, %.3f s, cost %.8g | "
+              "without: %d, %.3f s, cost %.8g\n",
+              with.iterations, with.time_s, with.cost, without.iterations, without.time_s, without.cost);
+}
+
 TEST(NloptOnGoddard, RestoresFeasibilityWhenSlsqpStopsInfeasible) {
   if (!has("nlopt")) GTEST_SKIP() << "this build has no NLopt backend";
   const BuiltProblem built = findProblem("goddard").build({40, "rk4"});

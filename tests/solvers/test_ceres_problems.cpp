@@ -212,6 +212,8 @@ TEST(CeresProblems, BadSettingsAreRejectedByName) {
       {"warm_start_penalty", [](CeresSettings& c) { c.warm_start_penalty = 0.0; }},
       {"newton_violation", [](CeresSettings& c) { c.newton_violation = -1.0; }},
       {"newton_max_iterations", [](CeresSettings& c) { c.newton_max_iterations = 0; }},
+      {"early_final_phase_violation", [](CeresSettings& c) { c.early_final_phase_violation = -1.0; }},
+      {"early_final_phase_steps", [](CeresSettings& c) { c.early_final_phase_steps = 0; }},
       {"line_search_interpolation", [](CeresSettings& c) { c.line_search_interpolation = "spline"; }},
   };
   for (const auto& [name, spoil] : out_of_range) {

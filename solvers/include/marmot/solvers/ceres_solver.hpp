@@ -69,9 +69,17 @@ struct CeresSettings {
   /// outside the limits a report holds it to), when that lowers the violation and changes the cost
   /// by at most 1e-6 max(1, |f|).
   bool project_onto_violated_rows = true;
-  /// Largest outer-loop violation at which the final phase is tried (absolute, in the rows' units).
-  /// 0.1 makes the cart-pole 7x faster and the 0 g MARM transport 1.45x slower (docs/benchmarks.md).
+  /// Largest outer-loop violation at which a full final-phase attempt is tried (absolute, in the
+  /// rows' units).
   double newton_violation = 1e-2;
+  /// Interior point only: above newton_violation and up to this violation, one early attempt of
+  /// at most early_final_phase_steps steps (a failed one is not repeated before newton_violation).
+  /// From the AL's first outer iterations Newton's error grows before it falls, so the attempt is
+  /// judged by its step cap alone: the cart-pole converges from its first outer iteration in 8 to
+  /// 18 steps (N = 50..800: 2 outer iterations instead of 12-14, 5-7x faster); the 0 g MARM
+  /// transport pays one failed attempt (+13 %). 0 (or at most newton_violation): no early attempt.
+  double early_final_phase_violation = 0.1;
+  int early_final_phase_steps = 15;
   /// The final phase newton_acceleration runs: "interior_point" (default: a primal-dual
   /// interior-point phase over every inequality row and bound, flat_interior_point, with no active
   /// set to guess; MARM 1 g at N = 30 converges after 2 outer iterations instead of 23) or "newton"
