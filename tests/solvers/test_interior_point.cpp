@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "flat_interior_point.hpp"
 #include "marmot/ocp/problem.hpp"
@@ -110,10 +111,9 @@ TEST(InteriorPoint, FollowsTheConstraintCurvature) {
   EXPECT_NEAR(r.lambda[1], 0.0, 1e-8);
 }
 
-TEST(InteriorPoint, HalvesAStepTheTermsCannotEvaluate) {
-  // min x - log x + y  s.t.  y = 1: x* = 1. Newton's step from 3.5 lands on -5.25, where the cost
-  // throws; halved it evaluates, and the phase goes on from there.
-  const Problem p = test::logBarrierWithEquality();
+/// From (3.5, 1) with λ = -1 on y = 1, where Newton's first step leaves the cost's domain: with
+/// halvings the phase lands on x* = 1, λ = -1; without, it ends saying why (`failure`).
+void expectTheStepHalved(const Problem& p, const std::string& failure) {
   const ocp::Transcription nlp(p);
   InteriorPointSettings s = tight();
   const InteriorPointResult r =
@@ -126,7 +126,28 @@ TEST(InteriorPoint, HalvesAStepTheTermsCannotEvaluate) {
   const InteriorPointResult full =
       interiorPointPhase(nlp, pointAt(nlp, 3.5, 1.0), VecX<double>::Constant(1, -1.0), constraintBounds(nlp), s);
   EXPECT_FALSE(full.accepted);
-  EXPECT_NE(full.outcome.find("log of a non-positive x"), std::string::npos) << full.outcome;
+  EXPECT_NE(full.outcome.find(failure), std::string::npos) << full.outcome;
+}
+
+TEST(InteriorPoint, HalvesAStepTheTermsCannotEvaluate) {
+  // min x - log x + y  s.t.  y = 1: x* = 1. Newton's step from 3.5 lands on -5.25, where the cost
+  // throws; halved it evaluates, and the phase goes on from there.
+  expectTheStepHalved(test::logBarrierWithEquality(), "log of a non-positive x");
+}
+
+TEST(InteriorPoint, HalvesAStepWhereATermReturnsNaN) {
+  // min x - 2 sqrt(x) + y  s.t.  y = 1: x* = 1, λ = -1. Newton's step from 3.5 lands on -2.6,
+  // where the cost and its gradient are NaN (the term does not throw): the transcription refuses
+  // the value (ocp::Transcription::evaluate), and the step is halved as for a term that throws.
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 2);
+  p.addCost("sqrt", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto c) {
+              using std::sqrt;
+              c[0] = in[0][0] - 2.0 * sqrt(in[0][0]) + in[0][1];
+            }));
+  p.addEquality("y_is_one", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][1] - 1.0; }));
+  expectTheStepHalved(p, "is not finite");
 }
 
 TEST(InteriorPoint, InconsistentRowsAreNotAccepted) {
