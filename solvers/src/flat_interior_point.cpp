@@ -20,6 +20,10 @@ enum class RowKind : signed char { Free, Equality, Inequality };
 /// The iterate's slacks and multipliers (the primal point itself lives in the FlatNlp's reference).
 struct IterateState {
   VecX<double> s, y, vl, vu;  ///< per row: slack, multiplier, bound multipliers of the slack
+  /// Per row: the slack's distances to its lower and upper bounds (∞ where none), stepped apart
+  /// from s: near a bound of large magnitude s − l would round to 0 long before the barrier's
+  /// μ/λ does (a bound at 1e6 resolves 1.2e-10).
+  VecX<double> sl, su;
   VecX<double> zl, zu, wl, wu;  ///< per coordinate: distance to its relaxed bounds, their multipliers
 };
 
@@ -89,6 +93,8 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
   auto pressure = [&](double g, double slack) { return g > 0.0 && g * slack <= 100.0 * mu ? g : 0.0; };
   IterateState w;
   w.s = VecX<double>::Zero(m);
+  w.sl = VecX<double>::Constant(m, kInf);
+  w.su = VecX<double>::Constant(m, kInf);
   w.y = VecX<double>::Zero(m);
   w.vl = VecX<double>::Zero(m);
   w.vu = VecX<double>::Zero(m);
@@ -101,14 +107,16 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     double hi = std::isfinite(u) ? u - push(lambda0[i], u) : kInf;
     if (lo > hi) lo = hi = 0.5 * (l + u);
     w.s[i] = std::clamp(c0[i], lo, hi);
+    if (std::isfinite(l)) w.sl[i] = w.s[i] - l;
+    if (std::isfinite(u)) w.su[i] = u - w.s[i];
     // A bound multiplier takes the row's multiplier (so that −y − v_l + v_u starts near 0) when the
     // slack is at the bound (multiplier times slack within 100 μ), and its share of the barrier.
     // Away from it, the multiplier would put the point a complementarity λ·slack off the central
     // path (1.9 on MARM at the first outer iteration, where an active row sits up to λ/μ_AL inside:
     // the fraction to the boundary then allows only short steps); there it stays a residual of the
     // slack's stationarity, which a Newton step removes at full length.
-    if (std::isfinite(l)) w.vl[i] = pressure(-lambda0[i], w.s[i] - l) + mu / (w.s[i] - l);
-    if (std::isfinite(u)) w.vu[i] = pressure(lambda0[i], u - w.s[i]) + mu / (u - w.s[i]);
+    if (std::isfinite(l)) w.vl[i] = pressure(-lambda0[i], w.sl[i]) + mu / w.sl[i];
+    if (std::isfinite(u)) w.vu[i] = pressure(lambda0[i], w.su[i]) + mu / w.su[i];
   }
   // Coordinates on (or nearly on) a bound move inward by their push before the first step.
   VecX<double> dz0 = VecX<double>::Zero(n);
@@ -146,6 +154,8 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
   int halvings = 0;
   auto apply = [&](const IterateState& from, const IterateState& d, double ap, double ad) {
     w.s = from.s + ap * d.s;
+    w.sl = from.sl + ap * d.s;
+    w.su = from.su - ap * d.s;
     w.y = from.y + ap * d.y;
     w.zl = from.zl + ap * d.zl;
     w.zu = from.zu + ap * d.zu;
@@ -200,8 +210,8 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
       dual_err = std::max(dual_err, std::abs(-w.y[i] - w.vl[i] + w.vu[i]));
       for (double mult : {w.vl[i], w.vu[i]})
         if (mult > 0.0) bound_sum += mult, ++bound_count;
-      if (w.vl[i] > 0.0) comp0 = std::max(comp0, w.vl[i] * (w.s[i] - bounds.lower[i]));
-      if (w.vu[i] > 0.0) comp0 = std::max(comp0, w.vu[i] * (bounds.upper[i] - w.s[i]));
+      if (w.vl[i] > 0.0) comp0 = std::max(comp0, w.vl[i] * w.sl[i]);
+      if (w.vu[i] > 0.0) comp0 = std::max(comp0, w.vu[i] * w.su[i]);
     }
     const double s_max = 100.0;
     const double s_d = std::max(s_max, (multiplier_sum + bound_sum) / std::max(1, counted + bound_count)) / s_max;
@@ -213,8 +223,8 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
         if (w.wu[j] > 0.0) comp = std::max(comp, std::abs(w.wu[j] * w.zu[j] - barrier));
       }
       for (int i = 0; i < m; ++i) {
-        if (w.vl[i] > 0.0) comp = std::max(comp, std::abs(w.vl[i] * (w.s[i] - bounds.lower[i]) - barrier));
-        if (w.vu[i] > 0.0) comp = std::max(comp, std::abs(w.vu[i] * (bounds.upper[i] - w.s[i]) - barrier));
+        if (w.vl[i] > 0.0) comp = std::max(comp, std::abs(w.vl[i] * w.sl[i] - barrier));
+        if (w.vu[i] > 0.0) comp = std::max(comp, std::abs(w.vu[i] * w.su[i] - barrier));
       }
       return std::max({dual_err / s_d, primal_err, comp / s_c});
     };
@@ -272,7 +282,7 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     VecX<double> sigma_s = VecX<double>::Zero(m), b_s = VecX<double>::Zero(m);
     for (int i = 0; i < m; ++i) {
       if (kind[i] != RowKind::Inequality) continue;
-      const double sl = w.s[i] - bounds.lower[i], su = bounds.upper[i] - w.s[i];
+      const double sl = w.sl[i], su = w.su[i];
       b_s[i] = w.y[i];
       if (w.vl[i] > 0.0) sigma_s[i] += w.vl[i] / sl, b_s[i] += mu / sl;
       if (w.vu[i] > 0.0) sigma_s[i] += w.vu[i] / su, b_s[i] -= mu / su;
@@ -328,7 +338,7 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
       d.y[i] = sol[nf + row_index[i]];
       if (kind[i] != RowKind::Inequality) continue;
       d.s[i] = (d.y[i] + b_s[i]) / sigma_s[i];
-      const double sl = w.s[i] - bounds.lower[i], su = bounds.upper[i] - w.s[i];
+      const double sl = w.sl[i], su = w.su[i];
       if (w.vl[i] > 0.0) d.vl[i] = mu / sl - w.vl[i] - w.vl[i] / sl * d.s[i];
       if (w.vu[i] > 0.0) d.vu[i] = mu / su - w.vu[i] + w.vu[i] / su * d.s[i];
     }
@@ -345,8 +355,8 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     const double tau = std::max(0.99, 1.0 - mu);
     VecX<double> sl(m), su(m);
     for (int i = 0; i < m; ++i) {
-      sl[i] = w.vl[i] > 0.0 ? w.s[i] - bounds.lower[i] : kInf;
-      su[i] = w.vu[i] > 0.0 ? bounds.upper[i] - w.s[i] : kInf;
+      sl[i] = w.vl[i] > 0.0 ? w.sl[i] : kInf;
+      su[i] = w.vu[i] > 0.0 ? w.su[i] : kInf;
     }
     double ap = fractionToBoundary(sl, d.s, tau, 1.0);
     ap = fractionToBoundary(su, -d.s, tau, ap);
@@ -369,8 +379,8 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
       if (mult > 0.0) mult = std::clamp(mult, mu / (1e10 * slack), 1e10 * mu / slack);
     };
     for (int i = 0; i < m; ++i) {
-      clampMultiplier(w.vl[i], w.s[i] - bounds.lower[i]);
-      clampMultiplier(w.vu[i], bounds.upper[i] - w.s[i]);
+      clampMultiplier(w.vl[i], w.sl[i]);
+      clampMultiplier(w.vu[i], w.su[i]);
     }
     for (int j = 0; j < n; ++j) {
       clampMultiplier(w.wl[j], w.zl[j]);
@@ -415,8 +425,8 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
   for (int i = 0; i < m; ++i) {
     if (kind[i] == RowKind::Equality) lambda_active[i] = w.y[i];
     if (kind[i] != RowKind::Inequality) continue;
-    if (w.y[i] > 0.0 && bounds.upper[i] - w.s[i] < w.y[i]) lambda_active[i] = w.y[i];
-    if (w.y[i] < 0.0 && w.s[i] - bounds.lower[i] < -w.y[i]) lambda_active[i] = w.y[i];
+    if (w.y[i] > 0.0 && w.su[i] < w.y[i]) lambda_active[i] = w.y[i];
+    if (w.y[i] < 0.0 && w.sl[i] < -w.y[i]) lambda_active[i] = w.y[i];
   }
   VecX<double> dz_snap = VecX<double>::Zero(n);
   for (int j = 0; j < n; ++j) {

@@ -1,7 +1,7 @@
 // The interior-point final phase of the Ceres backend (solvers/src/flat_interior_point): it needs no
 // active-set guess (a wrong one, a crossed bound, a weakly active row all end at the hand-derived
-// optimum and multipliers), follows the constraint curvature, backs off a step the terms cannot
-// evaluate, and refuses inconsistent rows.
+// optimum and multipliers), follows the constraint curvature, converges on a row bound of large
+// magnitude, backs off a step the terms cannot evaluate, and refuses inconsistent rows.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -109,6 +109,30 @@ TEST(InteriorPoint, FollowsTheConstraintCurvature) {
   EXPECT_NEAR(r.x[0][1], -1.0, 1e-9);
   EXPECT_NEAR(r.lambda[0], 0.5, 1e-8);
   EXPECT_NEAR(r.lambda[1], 0.0, 1e-8);
+}
+
+TEST(InteriorPoint, ConvergesOnARowBoundOfLargeMagnitude) {
+  // min (x - b - 1)² + (y - 1)²  s.t.  x <= b = 1e6: x* = b, λ = 2. On the central path the slack
+  // is μ/λ, 5e-12 at the final μ: below the spacing of doubles at 1e6 (1.2e-10), so b - s, taken
+  // from the stored s, would round to 0.
+  constexpr double b = 1e6;
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 2);
+  p.addResidual("distance", NodeSet::initial(), {x}, makeTerm(2, [](const auto& in, auto r) {
+                  r[0] = in[0][0] - (b + 1.0);
+                  r[1] = in[0][1] - 1.0;
+                }));
+  p.addConstraint("x_limit", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0]; }),
+                  Eigen::Matrix<double, 1, 1>(-kInf), Eigen::Matrix<double, 1, 1>(b));
+  const ocp::Transcription nlp(p);
+  const InteriorPointResult r =
+      interiorPointPhase(nlp, pointAt(nlp, b - 0.5, 1.2), VecX<double>::Constant(1, 1.5), constraintBounds(nlp), tight());
+  ASSERT_TRUE(r.accepted) << r.outcome;
+  EXPECT_NEAR(r.x[0][0], b, 1e-9 * b);
+  EXPECT_LE(r.x[0][0], b);
+  EXPECT_NEAR(r.x[0][1], 1.0, 1e-9);
+  EXPECT_NEAR(r.lambda[0], 2.0, 1e-8);
 }
 
 /// From (3.5, 1) with λ = -1 on y = 1, where Newton's first step leaves the cost's domain: with
