@@ -353,13 +353,8 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     }
     // Fraction to the boundary, primal (slacks of rows and coordinates) and dual (bound multipliers).
     const double tau = std::max(0.99, 1.0 - mu);
-    VecX<double> sl(m), su(m);
-    for (int i = 0; i < m; ++i) {
-      sl[i] = w.vl[i] > 0.0 ? w.sl[i] : kInf;
-      su[i] = w.vu[i] > 0.0 ? w.su[i] : kInf;
-    }
-    double ap = fractionToBoundary(sl, d.s, tau, 1.0);
-    ap = fractionToBoundary(su, -d.s, tau, ap);
+    double ap = fractionToBoundary(w.sl, d.s, tau, 1.0);  // ∞ (skipped) where a row has no such bound
+    ap = fractionToBoundary(w.su, -d.s, tau, ap);
     ap = fractionToBoundary(w.zl, d.zl, tau, ap);
     ap = fractionToBoundary(w.zu, d.zu, tau, ap);
     double ad = fractionToBoundary(w.vl, d.vl, tau, 1.0);

@@ -167,14 +167,9 @@ TEST(IpoptWithArkode, ReachesTheReferencesInNewtonsIterations) {
   }
 }
 
-// From COPS's guess (violation 0.41) NLopt's SLSQP finds the linearised constraints inconsistent
-// with the bounds, relaxes them and follows the cost: it stops with h(T) at its upper bound 2 and a
-// violation of 0.43. The backend then minimises the squared violations within the bounds from the
-// guess (L-BFGS, measured: 369 iterations to 9.5e-9) and runs SLSQP again from there, which reaches
-// COPS's optimum (the AllBackends cases above check the figure).
 // CeresSettings::early_final_phase_violation: the cart-pole's first outer iteration leaves a
 // violation of 0.097 (N = 50), above newton_violation (1e-2). One short interior-point attempt from
-// there converges (14 steps measured); without it the outer loop needs 10 iterations to the same
+// there converges (14 steps measured); without it the outer loop needs 12 iterations to the same
 // KKT point.
 TEST(CeresOnCartPole, AnEarlyInteriorPointAttemptConvergesFromTheFirstOuterIteration) {
   if (!has("ceres")) GTEST_SKIP() << "this build has no Ceres backend";
@@ -195,6 +190,11 @@ TEST(CeresOnCartPole, AnEarlyInteriorPointAttemptConvergesFromTheFirstOuterItera
               with.iterations, with.time_s, with.cost, without.iterations, without.time_s, without.cost);
 }
 
+// From COPS's guess (violation 0.41) NLopt's SLSQP finds the linearised constraints inconsistent
+// with the bounds, relaxes them and follows the cost: it stops with h(T) at its upper bound 2 and a
+// violation of 0.43. The backend then minimises the squared violations within the bounds from the
+// guess (L-BFGS, measured: 369 iterations to 9.5e-9) and runs SLSQP again from there, which reaches
+// COPS's optimum (the AllBackends cases above check the figure).
 TEST(NloptOnGoddard, RestoresFeasibilityWhenSlsqpStopsInfeasible) {
   if (!has("nlopt")) GTEST_SKIP() << "this build has no NLopt backend";
   const BuiltProblem built = findProblem("goddard").build({40, "rk4"});

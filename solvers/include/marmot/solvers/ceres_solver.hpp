@@ -76,7 +76,7 @@ struct CeresSettings {
   /// at most early_final_phase_steps steps (a failed one is not repeated before newton_violation).
   /// From the AL's first outer iterations Newton's error grows before it falls, so the attempt is
   /// judged by its step cap alone: the cart-pole converges from its first outer iteration in 8 to
-  /// 18 steps (N = 50..800: 2 outer iterations instead of 12-14, 5-7x faster); the 0 g MARM
+  /// 18 steps (N = 50..800: 2 outer iterations instead of 12-14, 6-8x faster); the 0 g MARM
   /// transport pays one failed attempt (+13 %). 0 (or at most newton_violation): no early attempt.
   double early_final_phase_violation = 0.1;
   int early_final_phase_steps = 15;
