@@ -27,6 +27,8 @@ inline void parseCeresSettings(const std::string& text, marmot::solvers::CeresSe
     else if (key == "newton_violation") s.newton_violation = std::stod(value);
     else if (key == "early_final_phase_violation") s.early_final_phase_violation = std::stod(value);
     else if (key == "early_final_phase_steps") s.early_final_phase_steps = std::stoi(value);
+    else if (key == "globalized_final_phase_steps") s.globalized_final_phase_steps = std::stoi(value);
+    else if (key == "globalized_initial_barrier") s.globalized_initial_barrier = std::stod(value);
     else if (key == "newton_max_iterations") s.newton_max_iterations = std::stoi(value);
     else if (key == "line_search_iterations") s.line_search_iterations = std::stoi(value);
     else if (key == "linear_solver") s.linear_solver = value;

@@ -22,9 +22,12 @@
 // second-order method with the exact Hessian of the Lagrangian from the iterate and its PHR
 // multipliers: a primal-dual interior-point phase over every row and bound (flat_interior_point.hpp,
 // the default), or Newton's method on the KKT system of the active set the multipliers name
-// (flat_kkt_newton.hpp; Birgin & Martínez 2008). Its point is taken only if it is a KKT point of
-// the whole problem within the tolerances (then Converged), otherwise the outer loop goes on from
-// its own iterate.
+// (flat_kkt_newton.hpp; Birgin & Martínez 2008). A failed full interior-point attempt is followed
+// by a globalised one from the same iterate (least-squares multipliers, a filter line search,
+// CeresSettings::globalized_final_phase_steps): the augmented Lagrangian's Gauss-Newton inner
+// solves miss the constraint curvature and can crawl towards a solution whose region they have
+// found. Its point is taken only if it is a KKT point of the whole problem within the tolerances
+// (then Converged), otherwise the outer loop goes on from its own iterate.
 //
 // Start: λ = 0, μ = initial_penalty; a start that is nearly feasible (a warm start) gets
 // least-squares multipliers, μ = warm_start_penalty and its active bounds locked.
@@ -110,6 +113,8 @@ void checkSettings(const CeresSettings& s) {
   if (!(s.newton_violation >= 0.0)) fail("newton_violation must be >= 0");
   if (!(s.early_final_phase_violation >= 0.0)) fail("early_final_phase_violation must be >= 0");
   if (s.early_final_phase_steps < 1) fail("early_final_phase_steps must be >= 1");
+  if (s.globalized_final_phase_steps < 0) fail("globalized_final_phase_steps must be >= 0");
+  if (!(s.globalized_initial_barrier > 0.0)) fail("globalized_initial_barrier must be > 0");
   if (s.newton_max_iterations < 1) fail("newton_max_iterations must be >= 1");
   if (s.final_phase != "newton" && s.final_phase != "interior_point")
     fail("final_phase must be 'newton' or 'interior_point', not '" + s.final_phase + "'");
@@ -267,7 +272,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
   double newton_next_violation =
       early_attempts ? settings_.early_final_phase_violation : settings_.newton_violation;
   // short: an early attempt (violation above newton_violation), at most early_final_phase_steps.
-  auto tryFinalPhase = [&](const VecX<double>& lambda, bool short_attempt) {
+  auto tryFinalPhase = [&](const VecX<double>& lambda, bool short_attempt, bool globalized = false) {
     detail::FinalPhaseSettings common;
     common.constraint_tolerance = tol;
     common.optimality_tolerance = options.optimality_tolerance;
@@ -279,6 +284,11 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
       detail::InteriorPointSettings is;
       static_cast<detail::FinalPhaseSettings&>(is) = common;
       if (short_attempt) is.max_iterations = std::min(is.max_iterations, settings_.early_final_phase_steps);
+      if (globalized) {
+        is.globalize = true;
+        is.max_iterations = settings_.globalized_final_phase_steps;
+        is.initial_barrier = settings_.globalized_initial_barrier;
+      }
       detail::InteriorPointResult ip = detail::interiorPointPhase(nlp, x, lambda, bounds, is);
       ip.iterations += ip.purification_steps;  // counted with the phase's steps
       r = std::move(ip);
@@ -291,7 +301,7 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     ++final_phase_attempts;
     final_phase_steps += r.iterations;
     final_phase_outcome = r.outcome;
-    if (debug) log << "[ceres] " << settings_.final_phase << ": " << r.outcome << "\n";
+    if (debug) log << "[ceres] " << settings_.final_phase << (globalized ? " (globalized)" : "") << ": " << r.outcome << "\n";
     if (!r.accepted) return false;
     final_phase_from = x;
     x = r.x;
@@ -466,6 +476,11 @@ Result CeresSolver::doSolve(const ocp::Transcription& nlp, ocp::Transcription::P
     if (settings_.newton_acceleration && m > 0 && violation <= newton_next_violation) {
       const bool early = violation > settings_.newton_violation;
       if (tryFinalPhase(multipliers.lambda, early)) {
+        reason = finalPhaseConverged(k);
+        break;
+      }
+      if (!early && settings_.final_phase == "interior_point" && settings_.globalized_final_phase_steps > 0 &&
+          tryFinalPhase(detail::leastSquaresMultipliers(nlp, x, bounds, std::max(tol, 1e-8)), false, true)) {
         reason = finalPhaseConverged(k);
         break;
       }

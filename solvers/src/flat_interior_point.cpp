@@ -34,6 +34,22 @@ double fractionToBoundary(const VecX<double>& value, const VecX<double>& step, d
   return alpha;
 }
 
+/// from + (primal α_p, dual α_d) d: slacks, distances and row multipliers by α_p, bound multipliers by α_d.
+IterateState stepped(const IterateState& from, const IterateState& d, double ap, double ad) {
+  IterateState w;
+  w.s = from.s + ap * d.s;
+  w.sl = from.sl + ap * d.s;
+  w.su = from.su - ap * d.s;
+  w.y = from.y + ap * d.y;
+  w.zl = from.zl + ap * d.zl;
+  w.zu = from.zu + ap * d.zu;
+  w.vl = from.vl + ad * d.vl;
+  w.vu = from.vu + ad * d.vu;
+  w.wl = from.wl + ad * d.wl;
+  w.wu = from.wu + ad * d.wu;
+  return w;
+}
+
 }  // namespace
 
 InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp::Transcription::Point& x0,
@@ -142,8 +158,62 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     if (std::isfinite(hi)) w.zu[j] = hi + st.bound_relaxation, w.wu[j] = pressure(-dual0[j], w.zu[j]) + mu / w.zu[j];
   }
 
+  // The globalisation's measures (InteriorPointSettings::globalize): the barrier problem's
+  // objective φ, the ℓ1 norm θ of the rows' residuals (c − t on equalities, c − s on inequalities),
+  // and φ's derivative along a step.
+  double last_proximal = 0.0, objective_value = 0.0;
+  auto barrierObjective = [&](double f, const IterateState& at) {
+    double barrier = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (free_index[j] < 0) continue;
+      if (std::isfinite(at.zl[j])) barrier += std::log(at.zl[j]);
+      if (std::isfinite(at.zu[j])) barrier += std::log(at.zu[j]);
+    }
+    for (int i = 0; i < m; ++i) {
+      if (kind[i] != RowKind::Inequality) continue;
+      if (std::isfinite(at.sl[i])) barrier += std::log(at.sl[i]);
+      if (std::isfinite(at.su[i])) barrier += std::log(at.su[i]);
+    }
+    return f - mu * barrier;
+  };
+  auto residualNorm = [&](const VecX<double>& cv, const IterateState& at) {
+    double residual = 0.0;
+    for (int i = 0; i < m; ++i) {
+      if (kind[i] == RowKind::Equality) residual += std::abs(cv[i] - bounds.lower[i]);
+      if (kind[i] == RowKind::Inequality) residual += std::abs(cv[i] - at.s[i]);
+    }
+    return residual;
+  };
+  auto barrierSlope = [&](const VecX<double>& g, const VecX<double>& dz, const IterateState& d, const IterateState& at) {
+    double slope = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (free_index[j] < 0) continue;
+      slope += g[j] * dz[j];
+      if (std::isfinite(at.zl[j])) slope -= mu * d.zl[j] / at.zl[j];
+      if (std::isfinite(at.zu[j])) slope -= mu * d.zu[j] / at.zu[j];
+    }
+    for (int i = 0; i < m; ++i) {
+      if (kind[i] != RowKind::Inequality) continue;
+      if (std::isfinite(at.sl[i])) slope -= mu * d.s[i] / at.sl[i];
+      if (std::isfinite(at.su[i])) slope += mu * d.s[i] / at.su[i];
+    }
+    return slope;
+  };
+  // Wächter & Biegler's filter (section 2.3 of the paper): pairs (θ, φ) a trial point must improve
+  // on in one of the two; emptied whenever μ changes.
+  std::vector<std::pair<double, double>> filter;
+  double filter_mu = -1.0, theta_max = kInf, theta_min = 0.0;
+  Eigen::SparseMatrix<double> primal_identity(nf + ma, nf + ma);
+  {
+    std::vector<Eigen::Triplet<double>> diag;
+    for (int f = 0; f < nf; ++f) diag.emplace_back(f, f, 1.0);
+    primal_identity.setFromTriplets(diag.begin(), diag.end());
+  }
+
   VecX<double> grad(n), c(m), dual(n);
   double first_error = -1.0, last_shift = 0.0;
+  double best_primal = kInf;  // the smallest primal error (halvings counted), and its step
+  int best_primal_step = 0;
   std::string failure;
   bool converged = false;
   // The step last taken, to halve it when the next point does not evaluate.
@@ -152,23 +222,12 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
   IterateState last_step;
   double last_ap = 0.0, last_ad = 0.0;
   int halvings = 0;
-  auto apply = [&](const IterateState& from, const IterateState& d, double ap, double ad) {
-    w.s = from.s + ap * d.s;
-    w.sl = from.sl + ap * d.s;
-    w.su = from.su - ap * d.s;
-    w.y = from.y + ap * d.y;
-    w.zl = from.zl + ap * d.zl;
-    w.zu = from.zu + ap * d.zu;
-    w.vl = from.vl + ad * d.vl;
-    w.vu = from.vu + ad * d.vu;
-    w.wl = from.wl + ad * d.wl;
-    w.wu = from.wu + ad * d.wu;
-  };
+  auto apply = [&](const IterateState& from, const IterateState& d, double ap, double ad) { w = stepped(from, d, ap, ad); };
 
   InertiaCorrectedLdlt factor;  // the KKT pattern is the same at every step
   for (int it = 0;; ++it) {
     try {
-      flat.objective(zero.data(), grad.data());
+      objective_value = flat.objective(zero.data(), grad.data());
       if (m > 0) flat.jacobianValues(zero.data(), jac.data(), c.data());
     } catch (const std::exception& err) {
       if (last_ap > 0.0 && halvings < st.max_halvings) {
@@ -234,7 +293,16 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
       break;
     }
     const double primal_target = 1e-3 * st.constraint_tolerance;
-    if (dual_err / s_d <= st.optimality_tolerance && comp0 / s_c <= st.optimality_tolerance && primal_err <= primal_target) {
+    const bool dual_converged = dual_err / s_d <= st.optimality_tolerance && comp0 / s_c <= st.optimality_tolerance;
+    if (dual_converged && primal_err <= primal_target) {
+      converged = true;
+      break;
+    }
+    // The rows' noise floor: with adaptive integrators (CVODES defects) the residual can stall
+    // above the target (Goddard / CVODES: 2.9e-8 for 100 steps, dual and complementarity converged,
+    // μ at its floor). Within the constraint tolerance and not halved in 10 steps, that is the answer.
+    if (primal_err < 0.5 * best_primal) best_primal = primal_err, best_primal_step = it;
+    if (dual_converged && mu <= mu_min && primal_err <= st.constraint_tolerance && it - best_primal_step >= 10) {
       converged = true;
       break;
     }
@@ -254,7 +322,7 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
       failure = "diverged (KKT error " + sci(error) + " from " + sci(first_error) + ")";
       break;
     }
-    if (it >= st.progress_window && error > 0.5 * first_error) {
+    if (!st.globalize && it >= st.progress_window && error > 0.5 * first_error) {
       failure = "no progress (KKT error " + sci(error) + " after " + std::to_string(it) + " steps, from " + sci(first_error) + ")";
       break;
     }
@@ -313,59 +381,172 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     scatterKkt(hr, hc, hess, jr, jc, jac, free_index, row_index, nf, dz_fixed, triplets, rhs);
     Eigen::SparseMatrix<double> kkt(nf + ma, nf + ma);
     kkt.setFromTriplets(triplets.begin(), triplets.end());
-    if (!factorWithInertia(kkt, nf, ma, last_shift, factor)) {
-      failure = "no Hessian shift up to 1e10 gives the KKT matrix a minimiser's inertia";
-      break;
-    }
-    last_shift = factor.shift;
-    const VecX<double> sol = factor.ldlt.solve(rhs);
-    if (!sol.allFinite()) {
-      failure = "non-finite step";
-      break;
-    }
 
-    // The eliminated parts of the step.
+    // The step (dz, d) and its fractions to the boundary, primal (slacks of rows and coordinates,
+    // ap) and dual (bound multipliers, ad).
     IterateState d;
-    VecX<double> dz = dz_fixed;
-    d.y = VecX<double>::Zero(m);
-    d.s = VecX<double>::Zero(m);
-    d.vl = VecX<double>::Zero(m);
-    d.vu = VecX<double>::Zero(m);
-    for (int j = 0; j < n; ++j)
-      if (free_index[j] >= 0) dz[j] = sol[free_index[j]];
-    for (int i = 0; i < m; ++i) {
-      if (row_index[i] < 0) continue;
-      d.y[i] = sol[nf + row_index[i]];
-      if (kind[i] != RowKind::Inequality) continue;
-      d.s[i] = (d.y[i] + b_s[i]) / sigma_s[i];
-      const double sl = w.sl[i], su = w.su[i];
-      if (w.vl[i] > 0.0) d.vl[i] = mu / sl - w.vl[i] - w.vl[i] / sl * d.s[i];
-      if (w.vu[i] > 0.0) d.vu[i] = mu / su - w.vu[i] + w.vu[i] / su * d.s[i];
+    VecX<double> dz;
+    double ap = 0.0, ad = 0.0;
+    // The step for right-hand side b from the factorisation in `factor`, with its eliminated parts.
+    auto solveWith = [&](const VecX<double>& b) -> bool {
+      const VecX<double> sol = factor.ldlt.solve(b);
+      if (!sol.allFinite()) {
+        failure = "non-finite step";
+        return false;
+      }
+      dz = dz_fixed;
+      d.y = VecX<double>::Zero(m);
+      d.s = VecX<double>::Zero(m);
+      d.vl = VecX<double>::Zero(m);
+      d.vu = VecX<double>::Zero(m);
+      for (int j = 0; j < n; ++j)
+        if (free_index[j] >= 0) dz[j] = sol[free_index[j]];
+      for (int i = 0; i < m; ++i) {
+        if (row_index[i] < 0) continue;
+        d.y[i] = sol[nf + row_index[i]];
+        if (kind[i] != RowKind::Inequality) continue;
+        d.s[i] = (d.y[i] + b_s[i]) / sigma_s[i];
+        const double sl = w.sl[i], su = w.su[i];
+        if (w.vl[i] > 0.0) d.vl[i] = mu / sl - w.vl[i] - w.vl[i] / sl * d.s[i];
+        if (w.vu[i] > 0.0) d.vu[i] = mu / su - w.vu[i] + w.vu[i] / su * d.s[i];
+      }
+      d.zl = VecX<double>::Zero(n);
+      d.zu = VecX<double>::Zero(n);
+      d.wl = VecX<double>::Zero(n);
+      d.wu = VecX<double>::Zero(n);
+      for (int j = 0; j < n; ++j) {
+        if (free_index[j] < 0) continue;
+        if (w.wl[j] > 0.0) d.zl[j] = dz[j], d.wl[j] = mu / w.zl[j] - w.wl[j] - w.wl[j] / w.zl[j] * dz[j];
+        if (w.wu[j] > 0.0) d.zu[j] = -dz[j], d.wu[j] = mu / w.zu[j] - w.wu[j] + w.wu[j] / w.zu[j] * dz[j];
+      }
+      const double tau = std::max(0.99, 1.0 - mu);
+      ap = fractionToBoundary(w.sl, d.s, tau, 1.0);  // ∞ (skipped) where a row has no such bound
+      ap = fractionToBoundary(w.su, -d.s, tau, ap);
+      ap = fractionToBoundary(w.zl, d.zl, tau, ap);
+      ap = fractionToBoundary(w.zu, d.zu, tau, ap);
+      ad = fractionToBoundary(w.vl, d.vl, tau, 1.0);
+      ad = fractionToBoundary(w.vu, d.vu, tau, ad);
+      ad = fractionToBoundary(w.wl, d.wl, tau, ad);
+      ad = fractionToBoundary(w.wu, d.wu, tau, ad);
+      return true;
+    };
+    // The step from the KKT matrix with `proximal` added to its primal diagonal (0: Newton's, with
+    // the inertia correction alone).
+    auto solveStep = [&](double proximal) -> bool {
+      const Eigen::SparseMatrix<double> shifted =
+          proximal > 0.0 ? Eigen::SparseMatrix<double>(kkt + proximal * primal_identity) : kkt;
+      if (!factorWithInertia(shifted, nf, ma, proximal > 0.0 ? 0.0 : last_shift, factor)) {
+        failure = "no Hessian shift up to 1e10 gives the KKT matrix a minimiser's inertia";
+        return false;
+      }
+      if (proximal == 0.0) last_shift = factor.shift;
+      return solveWith(rhs);
+    };
+    if (!solveStep(0.0)) break;
+    if (st.globalize) {
+      // Globalisation from a far start: Wächter & Biegler's filter line search on the barrier
+      // problem (halvings from the fraction to the boundary; a second-order correction of the
+      // first trial). Where no halving is acceptable, a proximal term ρI on the Hessian (ρ ×10 per
+      // try, from a tenth of the last accepted one) shortens the step and turns it towards the
+      // barrier objective's descent on the linearised rows, which keeps it inside the bounds (in
+      // place of Ipopt's restoration phase).
+      const double theta = residualNorm(c, w), phi = barrierObjective(objective_value, w);
+      if (filter_mu < 0.0) theta_max = 1e4 * std::max(1.0, theta), theta_min = 1e-4 * std::max(1.0, theta);
+      if (mu != filter_mu) filter.clear(), filter_mu = mu;
+      double rho = last_proximal >= 1e-3 ? 0.1 * last_proximal : 0.0;
+      if (rho > 0.0 && !solveStep(rho)) break;
+      // The trial point z + α_p dz: its (θ, φ), and its residuals c − s (c − t on equalities).
+      VecX<double> trial_residual(m);
+      auto evaluateTrial = [&](double alpha, double alpha_d, double& theta_t, double& phi_t) {
+        theta_t = phi_t = kInf;
+        const IterateState trial_state = stepped(w, d, alpha, alpha_d);
+        const VecX<double> z_trial = alpha * dz;
+        try {
+          const double f_trial = flat.objective(z_trial.data(), nullptr);
+          VecX<double> c_trial(m);
+          if (m > 0) flat.constraints(z_trial.data(), c_trial.data());
+          if (!std::isfinite(f_trial) || !c_trial.allFinite()) return;
+          theta_t = residualNorm(c_trial, trial_state), phi_t = barrierObjective(f_trial, trial_state);
+          for (int i = 0; i < m; ++i)
+            trial_residual[i] = kind[i] == RowKind::Equality ? c_trial[i] - bounds.lower[i]
+                                : kind[i] == RowKind::Inequality ? c_trial[i] - trial_state.s[i] : 0.0;
+        } catch (const std::exception&) {
+          // a point the terms cannot evaluate: rejected
+        }
+      };
+      // Acceptable to the filter and a sufficient decrease of θ or φ (Armijo on φ when the step is
+      // a descent step for it and θ is small against the decrease it promises).
+      bool armijo_step = false;
+      auto acceptable = [&](double alpha, double slope, double theta_t, double phi_t, std::string& why) {
+        if (!std::isfinite(phi_t)) return why = "not evaluated", false;
+        if (theta_t > theta_max) return why = "theta above its maximum", false;
+        for (const auto& [ft, fp] : filter)
+          if (theta_t >= ft && phi_t >= fp) return why = "in the filter", false;
+        const bool switching = slope < 0.0 && alpha * std::pow(-slope, 2.3) > std::pow(theta, 1.1);
+        armijo_step = switching && phi_t <= phi + 1e-4 * alpha * slope;
+        if (armijo_step) return true;
+        if (switching && theta <= theta_min) return why = "no Armijo decrease", false;
+        if (theta_t <= (1.0 - 1e-5) * theta || phi_t <= phi - 1e-5 * theta) return true;
+        return why = "no sufficient decrease", false;
+      };
+      bool accepted_step = false;
+      for (int trial = 0; trial < 16 && !accepted_step; ++trial) {
+        const double slope = barrierSlope(grad, dz, d, w);
+        for (int halving = 0; halving < st.merit_halvings && !accepted_step; ++halving) {
+          const double alpha = std::ldexp(ap, -halving), alpha_d = std::ldexp(ad, -halving);
+          double theta_t, phi_t;
+          evaluateTrial(alpha, alpha_d, theta_t, phi_t);
+          std::string why;
+          accepted_step = acceptable(alpha, slope, theta_t, phi_t, why);
+          if (st.log)
+            *st.log << "      trial rho " << sci(rho) << " alpha " << sci(alpha) << ": theta " << sci(theta_t)
+                    << " (from " << sci(theta) << "), phi " << phi_t << " (from " << phi << ", slope " << sci(slope)
+                    << ") " << (accepted_step ? "accepted" : why) << "\n";
+          if (accepted_step) {
+            ap = alpha, ad = alpha_d;
+            break;
+          }
+          if (halving > 0 || !(theta_t >= theta) || !std::isfinite(theta_t)) continue;
+          // Second-order correction of the first trial (Ipopt's, once): the rows' residuals at the
+          // trial point, added to α times the current ones, as the linearised rows' right-hand side.
+          // It corrects for the rows' curvature where the full step raises θ (the Maratos effect).
+          VecX<double> rhs_soc = rhs;
+          for (int i = 0; i < m; ++i) {
+            const int r = row_index[i];
+            if (r < 0) continue;
+            const double current = kind[i] == RowKind::Equality ? c[i] - bounds.lower[i] : c[i] - w.s[i];
+            rhs_soc[nf + r] += current - (alpha * current + trial_residual[i]);
+          }
+          const IterateState d_saved = d;
+          const VecX<double> dz_saved = dz;
+          const double ap_saved = ap, ad_saved = ad;
+          if (solveWith(rhs_soc)) {
+            evaluateTrial(ap, ad, theta_t, phi_t);
+            accepted_step = acceptable(alpha, slope, theta_t, phi_t, why);
+            if (st.log)
+              *st.log << "      second-order correction alpha " << sci(ap) << ": theta " << sci(theta_t) << ", phi "
+                      << phi_t << " " << (accepted_step ? "accepted" : why) << "\n";
+          }
+          if (accepted_step) break;
+          d = d_saved, dz = dz_saved, ap = ap_saved, ad = ad_saved;
+        }
+        if (accepted_step) break;
+        rho = rho > 0.0 ? 10.0 * rho : std::max(1e-3, 10.0 * last_shift);
+        if (rho > 1e10 || !solveStep(rho)) break;
+      }
+      if (accepted_step && !armijo_step) filter.emplace_back((1.0 - 1e-5) * theta, phi - 1e-5 * theta);
+      if (!accepted_step) {
+        if (failure.empty()) failure = "no step acceptable to the filter (proximal term up to " + sci(rho) + ")";
+        break;
+      }
+      last_proximal = rho;
     }
-    d.zl = VecX<double>::Zero(n);
-    d.zu = VecX<double>::Zero(n);
-    d.wl = VecX<double>::Zero(n);
-    d.wu = VecX<double>::Zero(n);
-    for (int j = 0; j < n; ++j) {
-      if (free_index[j] < 0) continue;
-      if (w.wl[j] > 0.0) d.zl[j] = dz[j], d.wl[j] = mu / w.zl[j] - w.wl[j] - w.wl[j] / w.zl[j] * dz[j];
-      if (w.wu[j] > 0.0) d.zu[j] = -dz[j], d.wu[j] = mu / w.zu[j] - w.wu[j] + w.wu[j] / w.zu[j] * dz[j];
-    }
-    // Fraction to the boundary, primal (slacks of rows and coordinates) and dual (bound multipliers).
-    const double tau = std::max(0.99, 1.0 - mu);
-    double ap = fractionToBoundary(w.sl, d.s, tau, 1.0);  // ∞ (skipped) where a row has no such bound
-    ap = fractionToBoundary(w.su, -d.s, tau, ap);
-    ap = fractionToBoundary(w.zl, d.zl, tau, ap);
-    ap = fractionToBoundary(w.zu, d.zu, tau, ap);
-    double ad = fractionToBoundary(w.vl, d.vl, tau, 1.0);
-    ad = fractionToBoundary(w.vu, d.vu, tau, ad);
-    ad = fractionToBoundary(w.wl, d.wl, tau, ad);
-    ad = fractionToBoundary(w.wu, d.wu, tau, ad);
     if (st.log) {
       Eigen::Index jmax = 0;
       const double big = dz.cwiseAbs().maxCoeff(&jmax);
       *st.log << "    step |dz|inf " << sci(big) << ", |dy|inf " << sci(m > 0 ? d.y.cwiseAbs().maxCoeff() : 0.0)
-              << ", alpha primal " << sci(ap) << " dual " << sci(ad) << ", shift " << sci(last_shift) << "\n";
+              << ", alpha primal " << sci(ap) << " dual " << sci(ad) << ", shift " << sci(last_shift)
+              << (st.globalize ? ", proximal " + sci(last_proximal) : std::string()) << "\n";
     }
     before = w;
     apply(before, d, ap, ad);

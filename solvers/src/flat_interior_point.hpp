@@ -21,10 +21,15 @@
 // (Σ_z = w_l/(z − z_l) + w_u/(z_u − z), Σ_s likewise, D = Σ_s⁻¹ on inequality rows and a tiny ε on
 // equalities) with the exact Hessian of the Lagrangian and the inertia correction of
 // flat_kkt_factor.hpp. Steps keep τ = max(0.99, 1 − μ) of every slack and bound multiplier
-// (fraction to the boundary); μ starts at a tenth of the constraint tolerance and falls superlinearly (μ ← max(μ_min, min(μ/5, μ^1.5))) once the
-// barrier problem's error is below 10 μ. No line search: it is a local phase, started where the
-// augmented Lagrangian has found the region of the solution, and its answer is taken only if it is a
-// KKT point of the whole problem (every row and bound within the tolerance, the first-order check
+// (fraction to the boundary); μ starts at a tenth of the constraint tolerance (or at
+// InteriorPointSettings::initial_barrier) and falls superlinearly (μ ← max(μ_min, min(μ/5, μ^1.5)))
+// once the barrier problem's error is below 10 μ. No line search by default: it is a local phase,
+// started where the augmented Lagrangian has found the region of the solution. With
+// InteriorPointSettings::globalize (a start far from stationary) every step passes Wächter &
+// Biegler's filter line search instead (θ = ‖c − s‖₁, φ the barrier objective, a second-order
+// correction of the first trial; no restoration phase: where no length is acceptable, a proximal
+// term ρI on the Hessian shortens the step). Its answer is taken only if it is a KKT point of the
+// whole problem (every row and bound within the tolerance, the first-order check
 // of kkt_multipliers.hpp passed). Otherwise the caller keeps its own iterate. An accepted answer is
 // then purified: Newton on the active set it identifies puts the active rows and coordinates on
 // their bounds (InteriorPointSettings::purify).
@@ -52,6 +57,12 @@ struct InteriorPointSettings : FinalPhaseSettings {
   /// Finish with Newton on the active set the answer identifies (multiplier above slack), which
   /// puts its active rows and coordinates on their bounds; the interior answer stands if that fails.
   bool purify = true;
+  /// Globalise the steps for a start far from stationarity: each must decrease an exact-penalty
+  /// merit of the barrier problem, a proximal term on the Hessian shortening it until it does (no
+  /// progress window then; max_iterations still ends the attempt).
+  bool globalize = false;
+  /// Globalised steps: halvings along a step before its proximal term grows.
+  int merit_halvings = 8;
 };
 
 /// iterations: interior-point steps.

@@ -214,6 +214,8 @@ TEST(CeresProblems, BadSettingsAreRejectedByName) {
       {"newton_max_iterations", [](CeresSettings& c) { c.newton_max_iterations = 0; }},
       {"early_final_phase_violation", [](CeresSettings& c) { c.early_final_phase_violation = -1.0; }},
       {"early_final_phase_steps", [](CeresSettings& c) { c.early_final_phase_steps = 0; }},
+      {"globalized_final_phase_steps", [](CeresSettings& c) { c.globalized_final_phase_steps = -1; }},
+      {"globalized_initial_barrier", [](CeresSettings& c) { c.globalized_initial_barrier = 0.0; }},
       {"line_search_interpolation", [](CeresSettings& c) { c.line_search_interpolation = "spline"; }},
   };
   for (const auto& [name, spoil] : out_of_range) {

@@ -192,5 +192,49 @@ TEST(InteriorPoint, InconsistentRowsAreNotAccepted) {
   EXPECT_FALSE(r.outcome.empty());
 }
 
+/// min sqrt(1 + x²) + (y - 1)²  s.t.  x_min <= x (row "x_min"): Newton's step on the hyperbola
+/// takes x to -x³, so from x = 3 it runs away unless the steps are globalised.
+Problem hyperbola(double x_min) {
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 2);
+  p.addCost("hyperbola", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto c) {
+              using std::sqrt;
+              c[0] = sqrt(1.0 + in[0][0] * in[0][0]) + (in[0][1] - 1.0) * (in[0][1] - 1.0);
+            }));
+  p.addConstraint("x_min", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][0]; }),
+                  Eigen::Matrix<double, 1, 1>(x_min), Eigen::Matrix<double, 1, 1>(kInf));
+  return p;
+}
+
+TEST(InteriorPoint, GlobalisedStepsConvergeWhereNewtonRunsAway) {
+  // Inactive row (x >= -10): x* = 0, y* = 1, f* = 1, λ = 0. Newton alone ends without an answer.
+  const Problem far_problem = hyperbola(-10.0);
+  const ocp::Transcription far(far_problem);
+  InteriorPointSettings s = tight();
+  const InteriorPointResult newton =
+      interiorPointPhase(far, pointAt(far, 3.0, 1.0), VecX<double>::Zero(1), constraintBounds(far), s);
+  EXPECT_FALSE(newton.accepted) << newton.outcome;
+  s.globalize = true;
+  const InteriorPointResult r = interiorPointPhase(far, pointAt(far, 3.0, 1.0), VecX<double>::Zero(1), constraintBounds(far), s);
+  ASSERT_TRUE(r.accepted) << r.outcome;
+  EXPECT_LE(r.iterations, 15) << r.outcome;
+  EXPECT_NEAR(r.x[0][0], 0.0, 1e-8);
+  EXPECT_NEAR(r.x[0][1], 1.0, 1e-8);
+  EXPECT_NEAR(far.cost(r.x), 1.0, 1e-12);
+  EXPECT_NEAR(r.lambda[0], 0.0, 1e-8);
+
+  // Active row (x >= 0.5): x* = 0.5, λ = -f'(0.5) = -0.5 / sqrt(1.25) (negative at a lower bound).
+  const Problem bound_problem = hyperbola(0.5);
+  const ocp::Transcription bound(bound_problem);
+  const InteriorPointResult b =
+      interiorPointPhase(bound, pointAt(bound, 3.0, 1.0), VecX<double>::Zero(1), constraintBounds(bound), s);
+  ASSERT_TRUE(b.accepted) << b.outcome;
+  EXPECT_NEAR(b.x[0][0], 0.5, 1e-8);
+  EXPECT_GE(b.x[0][0], 0.5);
+  EXPECT_NEAR(b.x[0][1], 1.0, 1e-8);
+  EXPECT_NEAR(b.lambda[0], -0.5 / std::sqrt(1.25), 1e-8);
+}
+
 }  // namespace
 }  // namespace marmot::solvers::detail

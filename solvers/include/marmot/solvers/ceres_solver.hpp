@@ -80,6 +80,17 @@ struct CeresSettings {
   /// transport pays one failed attempt (+13 %). 0 (or at most newton_violation): no early attempt.
   double early_final_phase_violation = 0.1;
   int early_final_phase_steps = 15;
+  /// Interior point only: after a failed full attempt, a second one from the same point, with
+  /// least-squares multipliers, a larger initial barrier and globalised steps (Wächter & Biegler's
+  /// filter line search with a second-order correction; a proximal term on the Hessian where no
+  /// step length is acceptable), of at most this many steps. For a start that is feasible but far
+  /// from stationary, where the augmented Lagrangian's Gauss-Newton inner solves crawl: the double
+  /// stance converges in one such attempt of 61 steps (56 s) and not in 600 s without it. 0: none.
+  int globalized_final_phase_steps = 150;
+  /// μ at the start of a globalised attempt: the barrier keeps the iterates off their bounds while
+  /// far from the solution (the double stance: 61 steps with 1e-3, 96 with 1e-2; with μ0 = tol / 10
+  /// the steps cycle at a dual error of 0.1, cut by the fraction to the boundary).
+  double globalized_initial_barrier = 1e-3;
   /// The final phase newton_acceleration runs: "interior_point" (default: a primal-dual
   /// interior-point phase over every inequality row and bound, flat_interior_point, with no active
   /// set to guess; MARM 1 g at N = 30 converges after 2 outer iterations instead of 23) or "newton"
