@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <memory>
+#include <span>
 #include <string>
 
 #include "flat_interior_point.hpp"
@@ -172,6 +176,53 @@ TEST(InteriorPoint, HalvesAStepWhereATermReturnsNaN) {
             }));
   p.addEquality("y_is_one", NodeSet::initial(), {x}, makeTerm(1, [](const auto& in, auto g) { g[0] = in[0][1] - 1.0; }));
   expectTheStepHalved(p, "is not finite");
+}
+
+/// x + y = 1 evaluated with a jitter of 1e-7 to 2e-7 either way (as an adaptive integrator's defect
+/// moves with its step sequence); exact Jacobian [1, 1].
+class JitteryRow final : public ocp::TermFunction {
+ public:
+  int outputSize() const override { return 1; }
+  void evaluate(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out) const override {
+    const double x = in[0][0], y = in[0][1];
+    // A pseudo-random function of x's bits: any change of x, however small, moves it.
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &x, sizeof bits);
+    const std::uint64_t hash = bits * 0x9E3779B97F4A7C15ULL;
+    const double unit = static_cast<double>(hash >> 11) * 0x1.0p-53;  // [0, 1)
+    out[0] = x + y - 1.0 + ((hash & 1) ? 1e-7 : -1e-7) * (1.0 + unit);
+  }
+  bool jacobians(const ocp::TermArgs<double>& in, Eigen::Ref<VecX<double>> out,
+                 std::span<MatX<double>> jac) const override {
+    evaluate(in, out);
+    jac[0] << 1.0, 1.0;
+    return true;
+  }
+};
+
+TEST(InteriorPoint, StopsAtTheRowsNoiseFloorWithinTheTolerance) {
+  // min (x - 1)² + (y - 1)²  s.t.  x + y = 1 (jittery): (0.5, 0.5), λ = 1. The residual stays at
+  // the jitter, above the phase's own target (1e-3 x tolerance = 1e-9); within the tolerance (1e-6),
+  // with the dual error converged and μ at its floor, that is the answer (without that rule: "not
+  // converged in 40 steps").
+  Problem p(1);
+  p.setTimeStep(1.0);
+  auto x = p.addSingle("x", 2);
+  p.addResidual("distance", NodeSet::initial(), {x}, makeTerm(2, [](const auto& in, auto r) {
+                  r[0] = in[0][0] - 1.0;
+                  r[1] = in[0][1] - 1.0;
+                }));
+  p.addEquality("jittery_sum", NodeSet::initial(), {x}, std::make_shared<JitteryRow>());
+  const ocp::Transcription nlp(p);
+  InteriorPointSettings s;  // constraint tolerance 1e-6, optimality 1e-8
+  const InteriorPointResult r =
+      interiorPointPhase(nlp, pointAt(nlp, 0.7, 0.2), VecX<double>::Constant(1, 0.8), constraintBounds(nlp), s);
+  ASSERT_TRUE(r.accepted) << r.outcome;
+  EXPECT_LT(r.iterations, s.max_iterations) << r.outcome;
+  EXPECT_NEAR(r.x[0][0], 0.5, 1e-6);
+  EXPECT_NEAR(r.x[0][1], 0.5, 1e-6);
+  EXPECT_LE(r.violation, 4e-7);
+  EXPECT_NEAR(r.lambda[0], 1.0, 1e-6);
 }
 
 TEST(InteriorPoint, InconsistentRowsAreNotAccepted) {
