@@ -144,18 +144,31 @@ VecX<double> leastSquaresOver(const Linearization& lin, const std::vector<char>&
   VecX<double> grad = lin.cost_gradient;
   for (int j = 0; j < n; ++j)
     if (!free[j]) grad[j] = 0.0;
-  // λ = -(A Aᵀ + δI)⁻¹ A g = -A (Aᵀ A + δI)⁻¹ g: whichever of the two matrices is smaller is
-  // factored (MARM has far more constraint rows than unknowns, a shooting problem fewer).
-  const bool by_rows = na <= n;
+  // λ = -(A Aᵀ + δI)⁻¹ A g, from the augmented system
+  //   [ I   Aᵀ ] [ r ]   [ -g ]
+  //   [ A  -δI ] [ λ ] = [  0 ]
+  // (quasi-definite: an LDLᵀ exists for any ordering), not from A Aᵀ or Aᵀ A themselves: a column
+  // every row shares (a free final time) makes A Aᵀ dense (Goddard at N = 100: half of a Ceres
+  // solve's time went to factoring it), and many rows per column (MARM) do the same to Aᵀ A.
+  std::vector<Eigen::Triplet<double>> aug;
+  aug.reserve(2 * A.nonZeros() + n + na);
+  for (int j = 0; j < n; ++j) aug.emplace_back(j, j, 1.0);
+  for (int k = 0; k < A.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it) {
+      aug.emplace_back(n + static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
+      aug.emplace_back(static_cast<int>(it.col()), n + static_cast<int>(it.row()), it.value());
+    }
+  for (int k = 0; k < na; ++k) aug.emplace_back(n + k, n + k, -1e-10);
+  Eigen::SparseMatrix<double> augmented(n + na, n + na);
+  augmented.setFromTriplets(aug.begin(), aug.end());
   const Eigen::SparseMatrix<double> At = A.transpose();
-  Eigen::SparseMatrix<double> normal = by_rows ? Eigen::SparseMatrix<double>(A * At) : Eigen::SparseMatrix<double>(At * A);
-  for (int k = 0; k < normal.rows(); ++k) normal.coeffRef(k, k) += 1e-10;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(normal);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(augmented);
   if (ldlt.info() != Eigen::Success) return lambda;
   // The multiplier step that cuts the residual r = g + Aᵀλ.
   auto step = [&](const VecX<double>& r) -> VecX<double> {
-    if (by_rows) return ldlt.solve(-(A * r));
-    return -(A * ldlt.solve(r));
+    VecX<double> rhs = VecX<double>::Zero(n + na);
+    rhs.head(n) = -r;
+    return ldlt.solve(rhs).tail(na);
   };
   VecX<double> la = step(grad);
   for (int pass = 0; pass < 3 && la.allFinite(); ++pass) la += step(grad + At * la);
