@@ -37,11 +37,12 @@ bool knownFailure(const SolveCase& c) {
       // (Result::first_order: 1.2e-13 for Ceres' answer, 2.3e-11 for Ipopt's). Kelly's figure is a
       // local optimum.
       {"cart-pole", "ceres", "rk4"},
-      // Converges (12 outer iterations, 59 s with the interior-point final phase; 81 s before, 25 /
-      // 178 s before the CVODES defects gave the final phase their curvature) to the same cheaper
-      // local optimum as rk4: 58.22496, error 1.04e-2 (was: time limit after 7 outer iterations,
-      // cost 49.59). Goddard / Ceres / CVODES at N = 100 was a known failure here until the
-      // interior-point final phase: it converges in 150 s (26 outer, h(T) = 1.0128367).
+      // Converges (12 outer iterations, 46 s in session 19; 59 s with the interior-point final
+      // phase; 81 s before, 25 / 178 s before the CVODES defects gave the final phase their
+      // curvature) to the same cheaper local optimum as rk4: 58.22496, error 1.04e-2 (was: time limit
+      // after 7 outer iterations, cost 49.59). Goddard / Ceres / CVODES at N = 100 was a known
+      // failure here until the interior-point final phase (150 s, 26 outer); with the globalised
+      // attempt it converges in 2 outer iterations, 8.8 s (h(T) = 1.012837).
       {"cart-pole", "ceres", "cvodes"},
   };
   for (const Known& k : known)
