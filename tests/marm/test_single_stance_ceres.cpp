@@ -17,7 +17,7 @@ namespace {
 
 // Issue 4: `marmot solve marm-single-stance-1g --solver ceres` converges at the scenario's N = 30.
 // Measured (docs/benchmarks.md, session 19): 2 outer iterations, the second an interior-point
-// phase that ends on a KKT point, 10.5 s on one thread, cost 0.0408761 as Ipopt's (30-37 s).
+// phase that ends on a KKT point, 7.9 s on one thread, cost 0.0408761 as Ipopt's (30-37 s).
 /// Ceres on `scenario` at its registry size: converged with violation <= 1e-6, every figure of the
 /// report within its limit, and the cost of Ipopt's optimum from the same guess (within
 /// `relative` of it).
@@ -61,8 +61,7 @@ TEST(SingleStance, CeresConvergesAtTheRegistrySizeToIpoptsOptimum) {
 // Issue 4: the double stance with Ceres. The augmented Lagrangian alone crawls here (600 s: cost
 // 19.42 against Ipopt's 18.4516, feasible to 3e-7; its Gauss-Newton inner solves miss the
 // constraint curvature); the globalised interior-point attempt after the first failed one
-// converges in 61 steps. Measured (session 19): 7 outer iterations, 18.4516, 56 s on one thread
-// beside another solve; Ipopt 51 s.
+// converges. Measured (session 19): 6 outer iterations, 18.4516, 35 s on one thread; Ipopt 50 s.
 TEST(DoubleStance, CeresConvergesAtTheRegistrySizeToIpoptsOptimum) {
   expectCeresAtIpoptsOptimum("marm-double-stance", 1e-5);
 }

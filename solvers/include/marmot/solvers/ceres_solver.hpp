@@ -34,7 +34,12 @@ struct CeresInnerSolve {
 };
 
 struct CeresSettings {
-  int max_inner_iterations = 200;   ///< Ceres iterations per inner solve
+  /// Ceres iterations per inner solve. The second-order final phase needs the outer loop only to
+  /// reach the solution's region: 100 instead of 200 made every problem measured faster (MARM 1 g
+  /// N = 30 6.3 -> 4.8 s on two threads, the double stance 31 -> 22 s, cart-pole N = 50..800
+  /// 1.0-1.2x, Goddard 204 -> 154 ms; docs/benchmarks.md, session 19); 50 cost the cart-pole at
+  /// N = 50 and 800 extra outer iterations.
+  int max_inner_iterations = 100;
   /// Extra Ceres solves in one outer iteration after updating the locked bounds, when Ceres stopped
   /// on a vanishing step with the gradient above its tolerance (a bound it projected against).
   int max_bound_passes = 5;
@@ -85,7 +90,8 @@ struct CeresSettings {
   /// filter line search with a second-order correction; a proximal term on the Hessian where no
   /// step length is acceptable), of at most this many steps. For a start that is feasible but far
   /// from stationary, where the augmented Lagrangian's Gauss-Newton inner solves crawl: the double
-  /// stance converges in one such attempt of 61 steps (56 s) and not in 600 s without it. 0: none.
+  /// stance converges in one such attempt (61 steps, 54 s in all with 200 inner iterations; 35 s
+  /// with 100) and not in 600 s without it. 0: none.
   int globalized_final_phase_steps = 150;
   /// μ at the start of a globalised attempt: the barrier keeps the iterates off their bounds while
   /// far from the solution (the double stance: 61 steps with 1e-3, 96 with 1e-2; with μ0 = tol / 10
