@@ -42,7 +42,9 @@ struct CeresSettings {
   int max_inner_iterations = 100;
   /// Extra Ceres solves in one outer iteration after updating the locked bounds, when Ceres stopped
   /// on a vanishing step with the gradient above its tolerance (a bound it projected against).
-  int max_bound_passes = 5;
+  /// 2 (was 5): min-time N = 100 94 -> 61 ms, MARM 0 g 12.0 -> 10.1 s, the others unchanged; 1 cost
+  /// the min-time problem 4 more outer iterations (docs/benchmarks.md, session 19).
+  int max_bound_passes = 2;
   double initial_penalty = 10.0;    ///< μ of every constraint row at the start
   double penalty_growth = 3.0;
   double max_penalty = 1e8;         ///< cap on μ; at the cap a stalled violation means "infeasible"
