@@ -176,12 +176,14 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     }
     return f - mu * barrier;
   };
+  // Row i's residual at values cv and slacks s: c − t on equalities, c − s on inequalities, 0 on
+  // rows without a bound.
+  auto rowResidual = [&](const VecX<double>& cv, const VecX<double>& s, int i) {
+    return kind[i] == RowKind::Equality ? cv[i] - bounds.lower[i] : kind[i] == RowKind::Inequality ? cv[i] - s[i] : 0.0;
+  };
   auto residualNorm = [&](const VecX<double>& cv, const IterateState& at) {
     double residual = 0.0;
-    for (int i = 0; i < m; ++i) {
-      if (kind[i] == RowKind::Equality) residual += std::abs(cv[i] - bounds.lower[i]);
-      if (kind[i] == RowKind::Inequality) residual += std::abs(cv[i] - at.s[i]);
-    }
+    for (int i = 0; i < m; ++i) residual += std::abs(rowResidual(cv, at.s, i));
     return residual;
   };
   auto barrierSlope = [&](const VecX<double>& g, const VecX<double>& dz, const IterateState& d, const IterateState& at) {
@@ -263,7 +265,7 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
     for (int i = 0; i < m; ++i) {
       if (kind[i] == RowKind::Free) continue;
       multiplier_sum += std::abs(w.y[i]), ++counted;
-      const double r = kind[i] == RowKind::Equality ? c[i] - bounds.lower[i] : c[i] - w.s[i];
+      const double r = rowResidual(c, w.s, i);
       if (std::abs(r) > primal_err) primal_err = std::abs(r), worst_row = i;
       if (kind[i] != RowKind::Inequality) continue;
       dual_err = std::max(dual_err, std::abs(-w.y[i] - w.vl[i] + w.vu[i]));
@@ -467,9 +469,7 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
           if (m > 0) flat.constraints(z_trial.data(), c_trial.data());
           if (!std::isfinite(f_trial) || !c_trial.allFinite()) return;
           theta_t = residualNorm(c_trial, trial_state), phi_t = barrierObjective(f_trial, trial_state);
-          for (int i = 0; i < m; ++i)
-            trial_residual[i] = kind[i] == RowKind::Equality ? c_trial[i] - bounds.lower[i]
-                                : kind[i] == RowKind::Inequality ? c_trial[i] - trial_state.s[i] : 0.0;
+          for (int i = 0; i < m; ++i) trial_residual[i] = rowResidual(c_trial, trial_state.s, i);
         } catch (const std::exception&) {
           // a point the terms cannot evaluate: rejected
         }
@@ -514,7 +514,7 @@ InteriorPointResult interiorPointPhase(const ocp::Transcription& nlp, const ocp:
           for (int i = 0; i < m; ++i) {
             const int r = row_index[i];
             if (r < 0) continue;
-            const double current = kind[i] == RowKind::Equality ? c[i] - bounds.lower[i] : c[i] - w.s[i];
+            const double current = rowResidual(c, w.s, i);
             rhs_soc[nf + r] += current - (alpha * current + trial_residual[i]);
           }
           const IterateState d_saved = d;
